@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(granshear VERSION 0.1.0 LANGUAGES C CXX)
+
+option(GS_BUILD_TESTS "Build the test suites" ON)
+option(GS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(GS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_library(gs_warnings INTERFACE)
+target_compile_options(gs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${GS_WARNINGS_AS_ERRORS}>:-Werror>)
+if(GS_SANITIZE)
+  target_compile_options(gs_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(gs_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(CGAL REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+
+configure_file(lib/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_library(gs_lib STATIC
+  lib/box.cpp
+  lib/frame.cpp
+  lib/stream.cpp
+  lib/h5.cpp
+  lib/archive.cpp
+  lib/trajectory.cpp
+  lib/cli.cpp
+)
+target_include_directories(gs_lib PUBLIC lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(gs_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(gs_lib PRIVATE ${HDF5_C_LIBRARIES} PUBLIC gs_warnings Boost::program_options)
+target_compile_definitions(gs_lib PRIVATE ${HDF5_DEFINITIONS})
+
+include(sim/sources.cmake)
+include(analyze/sources.cmake)
+
+if(GS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

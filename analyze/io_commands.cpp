@@ -1,0 +1,310 @@
+// gs-analyze info, pack, cat and export: inspecting, converting and exporting trajectories.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "error.hpp"
+#include "options.hpp"
+#include "stream.hpp"
+#include "trajectory.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
+
+/// Reports a damaged tail on stderr; the complete records before it were processed.
+void report_tail(const TrajectoryReader& reader) {
+  if (!reader.problem().empty())
+    std::cerr << "gs-analyze: warning: " << reader.source() << ": " << reader.problem()
+              << "; kept every complete record before it\n";
+}
+
+}  // namespace
+
+int info(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "json", "print JSON instead of a table");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze info RUN [--json]\n\nSummarises a trajectory: frames, grains, "
+                         "time and strain range, parameters, contacts per frame.",
+             options, positional, vm))
+    return exit_ok;
+  auto reader = open_reader(input);
+  long frames = 0, samples = 0;
+  std::size_t grains = 0, min_contacts = 0, max_contacts = 0, total_contacts = 0;
+  double t0 = NAN, t1 = NAN, g0 = NAN, g1 = NAN, h0 = NAN, h1 = NAN, length = NAN;
+  while (auto record = reader->next()) {
+    if (const auto* frame = std::get_if<Frame>(&*record)) {
+      frame->validate();
+      const std::size_t c = frame->contacts.size();
+      if (frames == 0) {
+        grains = frame->size();
+        t0 = frame->time;
+        g0 = frame->strain;
+        h0 = frame->box.height();
+        length = frame->box.length();
+        min_contacts = max_contacts = c;
+      }
+      t1 = frame->time;
+      g1 = frame->strain;
+      h1 = frame->box.height();
+      min_contacts = std::min(min_contacts, c);
+      max_contacts = std::max(max_contacts, c);
+      total_contacts += c;
+      ++frames;
+    } else {
+      ++samples;
+    }
+  }
+  report_tail(*reader);
+  const double mean_contacts = frames > 0 ? double(total_contacts) / double(frames) : 0.0;
+  std::ostringstream out;
+  out << std::setprecision(10);
+  if (vm.count("json")) {
+    out << "{\n  \"source\": \"" << json_escape(reader->source()) << "\",\n  \"frames\": " << frames
+        << ",\n  \"observable_samples\": " << samples << ",\n  \"grains\": " << grains
+        << ",\n  \"length\": " << (frames ? length : 0) << ",\n  \"height\": [" << (frames ? h0 : 0)
+        << ", " << (frames ? h1 : 0) << "],\n  \"time\": [" << (frames ? t0 : 0) << ", "
+        << (frames ? t1 : 0) << "],\n  \"strain\": [" << (frames ? g0 : 0) << ", "
+        << (frames ? g1 : 0) << "],\n  \"contacts_per_frame\": {\"min\": " << min_contacts
+        << ", \"mean\": " << mean_contacts << ", \"max\": " << max_contacts
+        << "},\n  \"complete\": " << (reader->problem().empty() ? "true" : "false")
+        << ",\n  \"parameters\": {";
+    bool first = true;
+    for (const auto& [key, value] : reader->parameters()) {
+      out << (first ? "\n" : ",\n") << "    \"" << json_escape(key) << "\": \"" << json_escape(value)
+          << "\"";
+      first = false;
+    }
+    out << (first ? "}" : "\n  }") << "\n}\n";
+  } else {
+    out << "source              " << reader->source() << "\n";
+    out << "frames              " << frames << "\n";
+    out << "observable samples  " << samples << "\n";
+    out << "grains              " << grains << "\n";
+    if (frames > 0) {
+      out << "cell length L       " << length << "\n";
+      out << "cell height H       " << h0 << " .. " << h1 << "\n";
+      out << "time                " << t0 << " .. " << t1 << "\n";
+      out << "strain              " << g0 << " .. " << g1 << "\n";
+      out << "contacts per frame  min " << min_contacts << ", mean " << mean_contacts << ", max "
+          << max_contacts << "\n";
+    }
+    out << "complete            " << (reader->problem().empty() ? "yes" : "no: " + reader->problem())
+        << "\n";
+    out << "parameters          " << reader->parameters().size() << "\n";
+    for (const auto& [key, value] : reader->parameters())
+      out << "  " << std::left << std::setw(22) << key << " " << value << "\n";
+  }
+  std::cout << out.str();
+  return exit_ok;
+}
+
+namespace {
+
+/// Copies records [first, last) of the frames (and the observables between them) to a writer.
+void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first, long last) {
+  long index = 0;
+  while (auto record = reader.next()) {
+    if (const auto* frame = std::get_if<Frame>(&*record)) {
+      frame->validate();
+      if (index >= first && index < last) writer.write(*frame);
+      ++index;
+    } else if ((index > first && index <= last) || (first == 0 && index == 0)) {
+      // Samples taken after a kept frame (or before the first frame of the run) are kept.
+      writer.write(std::get<Observables>(*record));
+    }
+  }
+}
+
+}  // namespace
+
+int pack(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input, output;
+  options.add_options()("input", po::value(&input)->required(), "stream ('-' = stdin)")(
+      "output,o", po::value(&output)->required(), "archive to write (*.h5)");
+  po::positional_options_description positional;
+  positional.add("input", 1).add("output", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze pack STREAM -o RUN.h5\n\nPacks a stream into an HDF5/H5MD "
+                         "archive (written to a temporary name, then renamed).",
+             options, positional, vm))
+    return exit_ok;
+  auto reader = open_reader(input);
+  auto writer = open_writer(output, Format::archive, reader->parameters());
+  copy_records(*reader, *writer, 0, std::numeric_limits<long>::max());
+  writer->close();
+  report_tail(*reader);
+  return exit_ok;
+}
+
+int cat(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input, output = "-", range;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "output,o", po::value(&output), "stream to write (default '-' = stdout)")(
+      "frames", po::value(&range), "frame range A:B (half-open; negative counts from the end)");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze cat RUN [--frames A:B] [-o OUT]\n\nWrites frames of an "
+                         "archive or stream as a stream, with the observables sampled among them.",
+             options, positional, vm))
+    return exit_ok;
+  auto reader = open_reader(input);
+  long first = 0, last = std::numeric_limits<long>::max();
+  if (!range.empty()) {
+    // A negative index needs the frame count; a stream is read once, so count from parameters
+    // is not possible: only archives accept negative indices.
+    long count = std::numeric_limits<long>::max();
+    if (range.find('-') != std::string::npos) {
+      auto counter = open_reader(input == "-" ? throw UsageError("negative frame indices need a file, "
+                                                                 "not stdin")
+                                              : input);
+      count = 0;
+      while (auto record = counter->next())
+        if (std::holds_alternative<Frame>(*record)) ++count;
+    }
+    parse_range(range, count, first, last);
+  }
+  StreamWriter writer(output, reader->parameters());
+  copy_records(*reader, writer, first, last);
+  writer.close();
+  report_tail(*reader);
+  return exit_ok;
+}
+
+namespace {
+
+/// Positions inside the parallelogram cell spanned by a = (L, 0), b = (δ, H), as OVITO and
+/// LAMMPS draw a triclinic cell.
+Vec2 in_parallelogram(const Box& box, Vec2 r) {
+  Vec2 s = box.to_fractional(r);
+  s.x -= std::floor(s.x);
+  return box.from_fractional(s);
+}
+
+void lammps_box(std::ostream& out, const Box& box) {
+  const double xy = box.offset();
+  out << "ITEM: BOX BOUNDS xy xz yz pp pp pp\n"
+      << std::min(0.0, xy) << " " << box.length() + std::max(0.0, xy) << " " << xy << "\n"
+      << 0.0 << " " << box.height() << " 0\n"
+      << "-0.5 0.5 0\n";
+}
+
+}  // namespace
+
+int export_frames(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input, output = "-", contacts, format = "lammps", range;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "output,o", po::value(&output), "file to write (default '-' = stdout)")(
+      "format", po::value(&format), "lammps (dump + dump local) or xyz (extended XYZ)")(
+      "contacts", po::value(&contacts), "also write contacts as a LAMMPS dump local to this file")(
+      "frames", po::value(&range), "frame range A:B (half-open, non-negative)");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze export RUN [--format lammps|xyz] [-o OUT] [--contacts FILE]\n\n"
+                         "Exports frames for visualisation (OVITO reads both formats).",
+             options, positional, vm))
+    return exit_ok;
+  if (format != "lammps" && format != "xyz")
+    throw UsageError("--format must be lammps or xyz; got '" + format + "'");
+  if (!contacts.empty() && format != "lammps")
+    throw UsageError("--contacts needs --format lammps");
+  long first = 0, last = std::numeric_limits<long>::max();
+  if (!range.empty()) parse_range(range, std::numeric_limits<long>::max(), first, last);
+  auto reader = open_reader(input);
+  std::ofstream file, contact_file;
+  if (output != "-") {
+    file.open(output);
+    if (!file) throw InputError("cannot open " + output + " for writing");
+  }
+  if (!contacts.empty()) {
+    contact_file.open(contacts);
+    if (!contact_file) throw InputError("cannot open " + contacts + " for writing");
+  }
+  std::ostream& out = output == "-" ? std::cout : file;
+  out << std::setprecision(10);
+  contact_file << std::setprecision(10);
+  long index = 0;
+  while (auto record = reader->next()) {
+    const auto* frame = std::get_if<Frame>(&*record);
+    if (!frame) continue;
+    frame->validate();
+    if (index < first || index >= last) {
+      ++index;
+      continue;
+    }
+    ++index;
+    const Box& box = frame->box;
+    if (format == "xyz") {
+      out << frame->size() << "\n"
+          << "Lattice=\"" << box.length() << " 0 0 " << box.offset() << " " << box.height()
+          << " 0 0 0 1\" Origin=\"0 0 -0.5\" "
+          << "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:omega:R:1:id:I:1 "
+          << "Time=" << frame->time << " Step=" << frame->step << " Strain=" << frame->strain
+          << " pbc=\"T T F\"\n";
+      for (std::size_t k = 0; k < frame->size(); ++k) {
+        const Vec2 r = in_parallelogram(box, frame->position[k]);
+        out << "D " << r.x << " " << r.y << " 0 " << frame->velocity[k].x << " "
+            << frame->velocity[k].y << " 0 " << frame->radius[k] << " "
+            << frame->angular_velocity[k] << " " << frame->id[k] << "\n";
+      }
+      continue;
+    }
+    out << "ITEM: TIMESTEP\n" << frame->step << "\nITEM: NUMBER OF ATOMS\n" << frame->size() << "\n";
+    lammps_box(out, box);
+    out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz\n";
+    for (std::size_t k = 0; k < frame->size(); ++k) {
+      const Vec2 r = in_parallelogram(box, frame->position[k]);
+      out << frame->id[k] << " 1 " << r.x << " " << r.y << " 0 " << frame->velocity[k].x << " "
+          << frame->velocity[k].y << " 0 " << frame->radius[k] << " " << frame->mass[k] << " "
+          << frame->angular_velocity[k] << "\n";
+    }
+    if (!contacts.empty()) {
+      const ContactList& c = frame->contacts;
+      contact_file << "ITEM: TIMESTEP\n" << frame->step << "\nITEM: NUMBER OF ENTRIES\n"
+                   << c.size() << "\n";
+      lammps_box(contact_file, box);
+      contact_file << "ITEM: ENTRIES index id1 id2 fn ft overlap\n";
+      for (std::size_t k = 0; k < c.size(); ++k)
+        contact_file << k + 1 << " " << frame->id[c.i[k]] << " " << frame->id[c.j[k]] << " "
+                     << c.normal_force[k] << " " << c.tangential_force[k] << " " << c.overlap[k]
+                     << "\n";
+    }
+  }
+  out.flush();
+  if (!out) throw InputError("cannot write " + output);
+  report_tail(*reader);
+  return exit_ok;
+}
+
+}  // namespace gs::analyze

@@ -1,0 +1,49 @@
+// gs-analyze: the analysis suite. Dispatches to one subcommand per analysis.
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "error.hpp"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+constexpr Command commands[] = {
+    {"info", gs::analyze::info, "summarise a trajectory (frames, grains, ranges, parameters)"},
+    {"pack", gs::analyze::pack, "pack a stream into an HDF5/H5MD archive"},
+    {"cat", gs::analyze::cat, "write frames of an archive or stream as a stream"},
+    {"export", gs::analyze::export_frames, "export frames as a LAMMPS dump or extended XYZ"},
+};
+
+void usage(std::ostream& out) {
+  out << "usage: gs-analyze COMMAND [options]   (gs-analyze COMMAND --help for details)\n\n"
+         "commands:\n";
+  for (const auto& c : commands) out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
+  out << "\nA RUN is an archive (*.h5) or a stream file; '-' reads a stream from stdin.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(std::cerr);
+    return gs::exit_usage;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    usage(std::cout);
+    return gs::exit_ok;
+  }
+  for (const auto& c : commands)
+    if (name == c.name)
+      return gs::run_command("gs-analyze " + name, [&] { return c.run(argc - 1, argv + 1); });
+  std::cerr << "gs-analyze: unknown command '" << name << "' (see gs-analyze --help)\n";
+  return gs::exit_usage;
+}

@@ -1,0 +1,9 @@
+add_library(gs_analysis STATIC
+  analyze/io_commands.cpp
+)
+target_include_directories(gs_analysis PUBLIC analyze)
+target_link_libraries(gs_analysis PUBLIC gs_lib)
+
+add_executable(gs_analyze analyze/main.cpp)
+target_link_libraries(gs_analyze PRIVATE gs_analysis)
+set_target_properties(gs_analyze PROPERTIES OUTPUT_NAME gs-analyze)

@@ -1,0 +1,448 @@
+#include "archive.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "error.hpp"
+#include "version.hpp"
+
+namespace gs {
+
+namespace schema {
+const Dataset& find(std::string_view path) {
+  for (const auto& d : datasets)
+    if (d.path == path) return d;
+  throw std::logic_error("schema has no dataset " + std::string(path));
+}
+}  // namespace schema
+
+namespace {
+
+using schema::Series;
+using schema::Type;
+
+hid_t file_type(Type t) {
+  switch (t) {
+    case Type::int64: return H5T_STD_I64LE;
+    case Type::float64: return H5T_IEEE_F64LE;
+    case Type::uint32: return H5T_STD_U32LE;
+  }
+  return H5T_IEEE_F64LE;
+}
+
+hid_t memory_type(Type t) {
+  switch (t) {
+    case Type::int64: return H5T_NATIVE_INT64;
+    case Type::float64: return H5T_NATIVE_DOUBLE;
+    case Type::uint32: return H5T_NATIVE_UINT32;
+  }
+  return H5T_NATIVE_DOUBLE;
+}
+
+std::string parent(std::string_view path) {
+  return std::string(path.substr(0, path.rfind('/')));
+}
+
+std::string show_shape(const std::vector<hsize_t>& dims) {
+  std::string s;
+  for (hsize_t d : dims) s += "[" + std::to_string(d) + "]";
+  return s.empty() ? "scalar" : s;
+}
+
+/// Reads rows [start, start + count) of a dataset whose other dimensions are read whole.
+void read_rows(hid_t dataset, Type type, hsize_t start, hsize_t count, void* out,
+               const std::string& what) {
+  if (count == 0) return;
+  h5::Handle space(H5Dget_space(dataset), H5Sclose, what + ": cannot get dataspace");
+  std::vector<hsize_t> dims = h5::shape(dataset);
+  std::vector<hsize_t> offset(dims.size(), 0), extent = dims;
+  offset[0] = start;
+  extent[0] = count;
+  h5::check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset.data(), nullptr,
+                                extent.data(), nullptr),
+            what + ": bad selection");
+  h5::Handle memory(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
+                    H5Sclose, what + ": cannot create memory space");
+  h5::check(H5Dread(dataset, memory_type(type), memory.get(), space.get(), H5P_DEFAULT, out),
+            what + ": read failed");
+}
+
+}  // namespace
+
+std::vector<hsize_t> resolve_shape(std::string_view shape, hsize_t frames, hsize_t grains,
+                                   hsize_t samples, hsize_t contacts) {
+  std::vector<hsize_t> dims;
+  std::size_t pos = 0;
+  while ((pos = shape.find('[', pos)) != std::string_view::npos) {
+    const std::size_t end = shape.find(']', pos);
+    const std::string_view token = shape.substr(pos + 1, end - pos - 1);
+    if (token == "F") dims.push_back(frames);
+    else if (token == "F+1") dims.push_back(frames + 1);
+    else if (token == "N") dims.push_back(grains);
+    else if (token == "O") dims.push_back(samples);
+    else if (token == "C") dims.push_back(contacts);
+    else dims.push_back(std::stoull(std::string(token)));
+    pos = end;
+  }
+  return dims;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& parameters)
+    : m_path(path) {
+  const auto target = std::filesystem::path(path);
+  m_temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" +
+                                    std::to_string(::getpid())))
+               .string();
+  m_file = h5::create_file(m_temp);
+  const hid_t f = m_file.get();
+  {
+    auto h5md = h5::create_group(f, "/h5md");
+    h5::write_int_attribute(h5md.get(), "version", {h5md_major_version, h5md_minor_version});
+    auto author = h5::create_group(f, "/h5md/author");
+    const auto user = parameters.find("author");
+    h5::write_string_attribute(author.get(), "name",
+                               user != parameters.end() ? user->second : "granshear user");
+    auto creator = h5::create_group(f, "/h5md/creator");
+    h5::write_string_attribute(creator.get(), "name", "granshear");
+    h5::write_string_attribute(creator.get(), "version", granshear_version);
+  }
+  auto group = h5::create_group(f, "/parameters");
+  for (const auto& [key, value] : parameters) h5::write_string_attribute(group.get(), key, value);
+}
+
+ArchiveWriter::~ArchiveWriter() {
+  if (m_file) {
+    m_sets.clear();
+    m_file.reset();
+    std::remove(m_temp.c_str());
+  }
+}
+
+void ArchiveWriter::create_series(Series series) {
+  const hid_t f = m_file.get();
+  for (const auto& d : schema::datasets) {
+    // Contact rows are created with the frames they belong to; fixed data is written apart.
+    const bool wanted = series == Series::observable
+                            ? d.series == Series::observable
+                            : d.series == Series::frame || d.series == Series::contact;
+    if (!wanted) continue;
+    const std::string path(d.path);
+    auto dims = resolve_shape(d.shape, 0, m_radius.size(), 0, 0);
+    dims[0] = 0;
+    Extendible set;
+    set.inner.assign(dims.begin() + 1, dims.end());
+    std::vector<hsize_t> max_dims = dims, chunk = dims;
+    max_dims[0] = H5S_UNLIMITED;
+    // Chunk per frame for per-grain data; scalar series and contact rows in larger blocks.
+    chunk[0] = set.inner.empty() ? (d.series == Series::contact ? 8192 : 256) : 1;
+    for (auto& c : chunk) c = std::max<hsize_t>(c, 1);
+    h5::Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),
+                     H5Sclose, path + ": cannot create dataspace");
+    h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
+    h5::check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()),
+              path + ": cannot set chunks");
+    h5::check(H5Pset_shuffle(dcpl.get()), path + ": cannot set shuffle");
+    h5::check(H5Pset_deflate(dcpl.get(), 1), path + ": cannot set deflate");
+    h5::Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link properties");
+    h5::check(H5Pset_create_intermediate_group(lcpl.get(), 1), "cannot set intermediate groups");
+    set.dataset = h5::Handle(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(),
+                                        lcpl.get(), dcpl.get(), H5P_DEFAULT),
+                             H5Dclose, m_temp + ": cannot create dataset " + path);
+    m_sets.emplace(d.path, std::move(set));
+  }
+  // H5MD: every element of a series shares the clock's step and time through hard links.
+  const std::string clock(series == Series::frame ? schema::frame_clock : schema::observable_clock);
+  for (const auto& d : schema::datasets) {
+    if (d.series != series || !d.path.ends_with("/value")) continue;
+    const std::string group = parent(d.path);
+    if (group == clock) continue;
+    for (const char* leaf : {"/step", "/time"})
+      h5::check(H5Lcreate_hard(f, (clock + leaf).c_str(), f, (group + leaf).c_str(), H5P_DEFAULT,
+                               H5P_DEFAULT),
+                m_temp + ": cannot link " + group + leaf);
+  }
+}
+
+void ArchiveWriter::append(std::string_view path, const void* data, hsize_t rows) {
+  Extendible& set = m_sets.at(path);
+  if (rows == 0) return;
+  std::vector<hsize_t> dims{set.rows + rows};
+  dims.insert(dims.end(), set.inner.begin(), set.inner.end());
+  const std::string where = m_temp + ": dataset " + std::string(path);
+  h5::check(H5Dset_extent(set.dataset.get(), dims.data()), where + ": cannot extend");
+  h5::Handle space(H5Dget_space(set.dataset.get()), H5Sclose, where + ": no dataspace");
+  std::vector<hsize_t> offset(dims.size(), 0), extent = dims;
+  offset[0] = set.rows;
+  extent[0] = rows;
+  h5::check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset.data(), nullptr,
+                                extent.data(), nullptr),
+            where + ": bad selection");
+  h5::Handle memory(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
+                    H5Sclose, where + ": no memory space");
+  h5::check(H5Dwrite(set.dataset.get(), memory_type(schema::find(path).type), memory.get(),
+                     space.get(), H5P_DEFAULT, data),
+            where + ": write failed");
+  set.rows += rows;
+}
+
+void ArchiveWriter::write(const Frame& frame) {
+  if (!m_file) throw InputError("write to closed archive " + m_path);
+  const hid_t f = m_file.get();
+  if (!m_has_frames) {
+    m_radius = frame.radius;
+    m_mass = frame.mass;
+    m_id = frame.id;
+    create_series(Series::frame);
+    for (const auto& d : schema::datasets) {
+      if (d.series != Series::fixed) continue;
+      const hsize_t n = frame.size();
+      const std::string path(d.path);
+      h5::Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, path + ": no dataspace");
+      h5::Handle set(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(), H5P_DEFAULT,
+                                H5P_DEFAULT, H5P_DEFAULT),
+                     H5Dclose, m_temp + ": cannot create dataset " + path);
+      const void* data = d.path.ends_with("radius") ? static_cast<const void*>(m_radius.data())
+                         : d.path.ends_with("mass") ? static_cast<const void*>(m_mass.data())
+                                                    : static_cast<const void*>(m_id.data());
+      if (n > 0)
+        h5::check(H5Dwrite(set.get(), memory_type(d.type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+                  m_temp + ": cannot write " + path);
+    }
+    {
+      auto box = h5::open_group(f, std::string(schema::particles) + "/box");
+      h5::write_int_attribute(box.get(), "dimension", {2});
+      h5::write_string_array_attribute(box.get(), "boundary", {"periodic", "periodic"});
+    }
+    const std::int64_t zero = 0;
+    append("/contacts/offset", &zero, 1);
+    m_has_frames = true;
+  } else if (frame.radius != m_radius || frame.mass != m_mass || frame.id != m_id) {
+    throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
+                     " changes grain radii, masses or ids, which the archive stores once");
+  }
+  const double edges[4] = {frame.box.length(), 0.0, frame.box.offset(), frame.box.height()};
+  const double offset = frame.box.offset();
+  append("/particles/disks/position/step", &frame.step, 1);
+  append("/particles/disks/position/time", &frame.time, 1);
+  append("/particles/disks/position/value", frame.position.data(), 1);
+  append("/particles/disks/velocity/value", frame.velocity.data(), 1);
+  append("/particles/disks/angular_velocity/value", frame.angular_velocity.data(), 1);
+  append("/particles/disks/box/edges/value", edges, 1);
+  append("/particles/disks/box/lees_edwards_offset/value", &offset, 1);
+  append("/particles/disks/box/strain/value", &frame.strain, 1);
+  const ContactList& c = frame.contacts;
+  std::vector<std::uint32_t> pairs(2 * c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    pairs[2 * k] = c.i[k];
+    pairs[2 * k + 1] = c.j[k];
+  }
+  append("/contacts/pair", pairs.data(), c.size());
+  append("/contacts/normal_force", c.normal_force.data(), c.size());
+  append("/contacts/tangential_force", c.tangential_force.data(), c.size());
+  append("/contacts/overlap", c.overlap.data(), c.size());
+  m_contact_rows += static_cast<std::int64_t>(c.size());
+  append("/contacts/offset", &m_contact_rows, 1);
+}
+
+void ArchiveWriter::write(const Observables& o) {
+  if (!m_file) throw InputError("write to closed archive " + m_path);
+  if (!m_has_observables) {
+    create_series(Series::observable);
+    m_has_observables = true;
+  }
+  append("/observables/pressure/step", &o.step, 1);
+  append("/observables/pressure/time", &o.time, 1);
+  append("/observables/pressure/value", &o.pressure, 1);
+  append("/observables/stress/value", o.stress, 1);
+  append("/observables/solid_fraction/value", &o.solid_fraction, 1);
+  append("/observables/height/value", &o.height, 1);
+  append("/observables/strain/value", &o.strain, 1);
+  append("/observables/coordination/value", &o.coordination, 1);
+  append("/observables/kinetic_energy/value", &o.kinetic_energy, 1);
+}
+
+void ArchiveWriter::close() {
+  if (!m_file) return;
+  m_sets.clear();
+  h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), m_temp + ": flush failed");
+  m_file.reset();
+  std::error_code error;
+  std::filesystem::rename(m_temp, m_path, error);
+  if (error) {
+    std::remove(m_temp.c_str());
+    throw InputError("cannot rename " + m_temp + " to " + m_path + ": " + error.message());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
+  m_file = h5::open_file(path);
+  const hid_t f = m_file.get();
+  if (!h5::exists(f, "/h5md")) throw InputError(path + ": not an H5MD file (no /h5md group)");
+  {
+    auto h5md = h5::open_group(f, "/h5md");
+    std::vector<int> version;
+    try {
+      version = h5::read_int_attribute(h5md.get(), "version");
+    } catch (const InputError&) {
+      throw InputError(path + ": /h5md has no version attribute");
+    }
+    if (version.size() != 2 || version[0] != h5md_major_version)
+      throw InputError(path + ": /h5md version " +
+                       (version.empty() ? std::string("?") : std::to_string(version[0])) +
+                       ".x is not supported (this build reads H5MD " +
+                       std::to_string(h5md_major_version) + ".x)");
+  }
+  if (h5::exists(f, "/parameters")) {
+    auto group = h5::open_group(f, "/parameters");
+    for (const auto& name : h5::attribute_names(group.get()))
+      m_parameters[name] = h5::read_string_attribute(group.get(), name);
+  }
+  const bool has_frames = h5::exists(f, std::string(schema::frame_clock) + "/value");
+  const bool has_observables = h5::exists(f, std::string(schema::observable_clock) + "/value");
+  hsize_t frames = 0, grains = 0, samples = 0, contacts = 0;
+  if (has_frames) {
+    auto position = h5::open_dataset(f, std::string(schema::frame_clock) + "/value");
+    const auto dims = h5::shape(position.get());
+    if (dims.size() != 3)
+      throw InputError(path + ": dataset " + std::string(schema::frame_clock) +
+                       "/value has shape " + show_shape(dims) + ", expected [F][N][2]");
+    frames = dims[0];
+    grains = dims[1];
+    if (h5::exists(f, "/contacts/pair"))
+      contacts = h5::shape(h5::open_dataset(f, "/contacts/pair").get()).at(0);
+  }
+  if (has_observables)
+    samples = h5::shape(h5::open_dataset(f, std::string(schema::observable_clock) + "/value").get())
+                  .at(0);
+  for (const auto& d : schema::datasets) {
+    const bool present = d.series == Series::observable ? has_observables : has_frames;
+    if (!present) continue;
+    const std::string name(d.path);
+    if (!h5::exists(f, name)) throw InputError(path + ": missing dataset " + name);
+    auto set = h5::open_dataset(f, name);
+    const auto expected = resolve_shape(d.shape, frames, grains, samples, contacts);
+    const auto actual = h5::shape(set.get());
+    if (actual != expected)
+      throw InputError(path + ": dataset " + name + " has shape " + show_shape(actual) +
+                       ", expected " + show_shape(expected) + " " + std::string(d.shape));
+    h5::Handle type(H5Dget_type(set.get()), H5Tclose, path + ": " + name + ": no type");
+    const bool integer = H5Tget_class(type.get()) == H5T_INTEGER;
+    if (integer != (d.type != Type::float64))
+      throw InputError(path + ": dataset " + name + " should be of type " +
+                       std::string(schema::type_name(d.type)));
+  }
+  m_grains = grains;
+  auto read_all = [&](std::string_view name, auto& vector, hsize_t rows) {
+    vector.resize(rows * (name.ends_with("stress/value") ? 4 : 1));
+    auto set = h5::open_dataset(f, std::string(name));
+    read_rows(set.get(), schema::find(name).type, 0, rows, vector.data(), path + ": " + std::string(name));
+  };
+  if (has_frames) {
+    read_all("/particles/disks/position/step", m_frame_step, frames);
+    read_all("/particles/disks/position/time", m_frame_time, frames);
+    read_all("/contacts/offset", m_offset, frames + 1);
+    read_all("/particles/disks/radius", m_radius, grains);
+    read_all("/particles/disks/mass", m_mass, grains);
+    read_all("/particles/disks/id", m_id, grains);
+    for (std::size_t k = 0; k < frames; ++k)
+      if (!(m_offset[k] <= m_offset[k + 1]) || m_offset[k + 1] > static_cast<std::int64_t>(contacts))
+        throw InputError(path + ": dataset /contacts/offset is not non-decreasing within [0, " +
+                         std::to_string(contacts) + "] at frame " + std::to_string(k));
+  }
+  if (has_observables) {
+    std::vector<std::int64_t> step;
+    std::vector<double> time, pressure, stress, nu, height, strain, z, energy;
+    read_all("/observables/pressure/step", step, samples);
+    read_all("/observables/pressure/time", time, samples);
+    read_all("/observables/pressure/value", pressure, samples);
+    read_all("/observables/stress/value", stress, samples);
+    read_all("/observables/solid_fraction/value", nu, samples);
+    read_all("/observables/height/value", height, samples);
+    read_all("/observables/strain/value", strain, samples);
+    read_all("/observables/coordination/value", z, samples);
+    read_all("/observables/kinetic_energy/value", energy, samples);
+    m_observables.resize(samples);
+    for (std::size_t k = 0; k < samples; ++k) {
+      Observables& o = m_observables[k];
+      o.step = step[k];
+      o.time = time[k];
+      o.strain = strain[k];
+      for (int c = 0; c < 4; ++c) o.stress[c] = stress[4 * k + c];
+      o.pressure = pressure[k];
+      o.solid_fraction = nu[k];
+      o.height = height[k];
+      o.coordination = z[k];
+      o.kinetic_energy = energy[k];
+    }
+  }
+}
+
+Frame ArchiveReader::read_frame(std::size_t index) const {
+  if (index >= frame_count())
+    throw InputError(m_path + ": frame " + std::to_string(index) + " out of range (" +
+                     std::to_string(frame_count()) + " frames)");
+  const hid_t f = m_file.get();
+  const std::string at = m_path + ": frame " + std::to_string(index) + ": ";
+  auto read = [&](std::string_view name, hsize_t start, hsize_t count, void* out) {
+    auto set = h5::open_dataset(f, std::string(name));
+    read_rows(set.get(), schema::find(name).type, start, count, out, at + std::string(name));
+  };
+  Frame frame;
+  frame.step = m_frame_step[index];
+  frame.time = m_frame_time[index];
+  double edges[4], offset;
+  read("/particles/disks/box/edges/value", index, 1, edges);
+  read("/particles/disks/box/lees_edwards_offset/value", index, 1, &offset);
+  read("/particles/disks/box/strain/value", index, 1, &frame.strain);
+  try {
+    frame.box = Box(edges[0], edges[3], offset);
+  } catch (const UsageError& e) {
+    throw InputError(at + "/particles/disks/box/edges/value: " + e.what());
+  }
+  const std::size_t n = m_grains;
+  frame.position.resize(n);
+  frame.velocity.resize(n);
+  frame.angular_velocity.resize(n);
+  read("/particles/disks/position/value", index, 1, frame.position.data());
+  read("/particles/disks/velocity/value", index, 1, frame.velocity.data());
+  read("/particles/disks/angular_velocity/value", index, 1, frame.angular_velocity.data());
+  frame.radius = m_radius;
+  frame.mass = m_mass;
+  frame.id = m_id;
+  const auto start = static_cast<hsize_t>(m_offset[index]);
+  const auto count = static_cast<hsize_t>(m_offset[index + 1] - m_offset[index]);
+  std::vector<std::uint32_t> pairs(2 * count);
+  ContactList& c = frame.contacts;
+  c.normal_force.resize(count);
+  c.tangential_force.resize(count);
+  c.overlap.resize(count);
+  read("/contacts/pair", start, count, pairs.data());
+  read("/contacts/normal_force", start, count, c.normal_force.data());
+  read("/contacts/tangential_force", start, count, c.tangential_force.data());
+  read("/contacts/overlap", start, count, c.overlap.data());
+  c.i.resize(count);
+  c.j.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    c.i[k] = pairs[2 * k];
+    c.j[k] = pairs[2 * k + 1];
+  }
+  return frame;
+}
+
+std::optional<Record> ArchiveReader::next() {
+  const bool frame_left = m_next_frame < frame_count();
+  const bool sample_left = m_next_observable < m_observables.size();
+  if (frame_left &&
+      (!sample_left || m_frame_step[m_next_frame] <= m_observables[m_next_observable].step))
+    return read_frame(m_next_frame++);
+  if (sample_left) return m_observables[m_next_observable++];
+  return std::nullopt;
+}
+
+}  // namespace gs

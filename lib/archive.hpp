@@ -1,0 +1,88 @@
+// The HDF5 trajectory archive, laid out as H5MD 1.1 (SPEC §5, docs/trajectory-format.md).
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "h5.hpp"
+#include "schema.hpp"
+#include "trajectory.hpp"
+
+namespace gs {
+
+inline constexpr int h5md_major_version = 1;
+inline constexpr int h5md_minor_version = 1;
+
+/// Resolves a symbolic schema shape such as "[F][N][2]" to numbers.
+std::vector<hsize_t> resolve_shape(std::string_view shape, hsize_t frames, hsize_t grains,
+                                   hsize_t samples, hsize_t contacts);
+
+/// Writes an archive under a temporary name and renames it into place on close(); a writer
+/// destroyed without close() removes its temporary file. Grain radii, masses and ids are
+/// time-independent: a frame that changes them is rejected.
+class ArchiveWriter final : public TrajectoryWriter {
+ public:
+  ArchiveWriter(const std::string& path, const Parameters& parameters);
+  ~ArchiveWriter() override;
+  ArchiveWriter(const ArchiveWriter&) = delete;
+  ArchiveWriter& operator=(const ArchiveWriter&) = delete;
+
+  void write(const Frame& frame) override;
+  void write(const Observables& observables) override;
+  using TrajectoryWriter::write;
+  void close() override;
+
+ private:
+  struct Extendible {
+    h5::Handle dataset;
+    std::vector<hsize_t> inner;  ///< dimensions after the leading (growing) one
+    hsize_t rows = 0;
+  };
+  void create_series(schema::Series series);
+  void append(std::string_view path, const void* data, hsize_t rows);
+  std::string m_path;
+  std::string m_temp;
+  h5::Handle m_file;
+  std::map<std::string_view, Extendible> m_sets;
+  std::vector<double> m_radius, m_mass;
+  std::vector<std::int64_t> m_id;
+  std::int64_t m_contact_rows = 0;
+  bool m_has_frames = false;
+  bool m_has_observables = false;
+};
+
+/// Reads an archive, checking the H5MD version and the shape of every dataset against the
+/// schema at open. Frames can also be read at random with read_frame().
+class ArchiveReader final : public TrajectoryReader {
+ public:
+  explicit ArchiveReader(const std::string& path);
+
+  const Parameters& parameters() const override { return m_parameters; }
+  std::optional<Record> next() override;
+  const std::string& problem() const override { return m_problem; }
+  const std::string& source() const override { return m_path; }
+
+  std::size_t frame_count() const { return m_frame_step.size(); }
+  std::size_t grain_count() const { return m_grains; }
+  Frame read_frame(std::size_t index) const;
+  const std::vector<Observables>& observables() const { return m_observables; }
+
+ private:
+  std::string m_path;
+  h5::Handle m_file;
+  Parameters m_parameters;
+  std::string m_problem;
+  std::size_t m_grains = 0;
+  std::vector<std::int64_t> m_frame_step;
+  std::vector<double> m_frame_time;
+  std::vector<std::int64_t> m_offset;
+  std::vector<double> m_radius, m_mass;
+  std::vector<std::int64_t> m_id;
+  std::vector<Observables> m_observables;
+  std::size_t m_next_frame = 0;
+  std::size_t m_next_observable = 0;
+};
+
+}  // namespace gs

@@ -1,0 +1,88 @@
+#include "box.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "error.hpp"
+
+namespace gs {
+
+std::string show(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+Box::Box(double length, double height, double offset) : m_length(length), m_height(height) {
+  if (!(length > 0) || !std::isfinite(length))
+    throw UsageError("Box requires L > 0; got L = " + show(length));
+  if (!(height > 0) || !std::isfinite(height))
+    throw UsageError("Box requires H > 0; got H = " + show(height));
+  if (!std::isfinite(offset)) throw UsageError("Box requires a finite offset; got " + show(offset));
+  set_offset(offset);
+}
+
+void Box::set_offset(double offset) {
+  m_offset = offset - m_length * std::floor(offset / m_length + 0.5);
+  if (m_offset >= 0.5 * m_length) m_offset -= m_length;  // round-off at the upper end
+}
+
+void Box::set_height(double height) {
+  if (!(height > 0) || !std::isfinite(height))
+    throw UsageError("Box requires H > 0; got H = " + show(height));
+  m_height = height;
+}
+
+Crossings Box::wrap(Vec2& r) const {
+  Crossings c;
+  const double ny = std::floor(r.y / m_height);
+  if (ny != 0.0) {
+    r.y -= ny * m_height;
+    r.x -= ny * m_offset;
+    c.y = static_cast<int>(ny);
+  }
+  if (r.y >= m_height) {  // a tiny negative y rounds up to exactly H: one more crossing
+    r.y -= m_height;
+    r.x -= m_offset;
+    c.y += 1;
+  }
+  const double nx = std::floor(r.x / m_length);
+  if (nx != 0.0) {
+    r.x -= nx * m_length;
+    c.x = static_cast<int>(nx);
+  }
+  if (r.x >= m_length) {
+    r.x -= m_length;
+    c.x += 1;
+  }
+  return c;
+}
+
+Vec2 Box::minimum_image(Vec2 dr) const {
+  int row;
+  return minimum_image(dr, row);
+}
+
+Vec2 Box::minimum_image(Vec2 dr, int& image_row) const {
+  const double ny = std::nearbyint(dr.y / m_height);
+  dr.y -= ny * m_height;
+  dr.x -= ny * m_offset;
+  dr.x -= m_length * std::nearbyint(dr.x / m_length);
+  image_row = static_cast<int>(ny);
+  return dr;
+}
+
+Vec2 Box::to_fractional(Vec2 r) const {
+  const double sy = r.y / m_height;
+  return {(r.x - m_offset * sy) / m_length, sy};
+}
+
+Vec2 Box::from_fractional(Vec2 s) const {
+  return {s.x * m_length + s.y * m_offset, s.y * m_height};
+}
+
+bool Box::contains(Vec2 r) const {
+  return r.x >= 0 && r.x < m_length && r.y >= 0 && r.y < m_height;
+}
+
+}  // namespace gs

@@ -1,0 +1,65 @@
+// Box: the Lees–Edwards (bi-periodic, sheared) simulation cell. The only place that knows
+// periodicity; every other module asks Box for wrapping and minimum images.
+#pragma once
+
+#include "vec2.hpp"
+
+namespace gs {
+
+/// Number of periodic boundaries a wrap crossed: +1 in y means the grain left through the top
+/// (y ≥ H) and re-entered at the bottom; +1 in x means it left through the right edge.
+struct Crossings {
+  int x = 0;
+  int y = 0;
+  friend constexpr bool operator==(Crossings a, Crossings b) { return a.x == b.x && a.y == b.y; }
+};
+
+/// Cell of length L (x, fixed) and height H (y, breathing) with Lees–Edwards offset δ.
+///
+/// Conventions (docs/notation.md):
+///  * Primary cell: x ∈ [0, L), y ∈ [0, H).
+///  * Lattice vectors a = (L, 0) and b = (δ, H): the image of the cell above is shifted by +δ in
+///    x. The shear velocity of the image above is +γ̇H, so a grain that crosses the top boundary
+///    re-enters at the bottom with x − δ and v_x − γ̇H (the simulator applies the velocity jump
+///    from the returned Crossings).
+///  * δ is kept in [−L/2, L/2); δ and δ + L describe the same lattice.
+///  * Fractional (sheared) coordinates s = (s_x, s_y) with r = s_x a + s_y b.
+/// Minimum image requires the interaction range below min(L, H)/2; that is the caller's contract.
+class Box {
+ public:
+  /// Throws UsageError unless L > 0, H > 0 and δ is finite.
+  Box(double length, double height, double offset = 0.0);
+
+  double length() const { return m_length; }
+  double height() const { return m_height; }
+  double offset() const { return m_offset; }
+  double area() const { return m_length * m_height; }
+
+  /// δ wrapped into [−L/2, L/2).
+  void set_offset(double offset);
+  void set_height(double height);
+
+  /// Moves r into the primary cell in place, y first (shifting x by −δ per top crossing).
+  Crossings wrap(Vec2& r) const;
+  /// Shortest lattice-equivalent separation: y reduced first, then x (with the δ shift).
+  Vec2 minimum_image(Vec2 dr) const;
+  /// Minimum image that also returns the number of b-vectors subtracted (the image row).
+  Vec2 minimum_image(Vec2 dr, int& image_row) const;
+
+  Vec2 to_fractional(Vec2 r) const;
+  Vec2 from_fractional(Vec2 s) const;
+
+  /// True when r lies in the primary cell.
+  bool contains(Vec2 r) const;
+
+  friend bool operator==(const Box& a, const Box& b) {
+    return a.m_length == b.m_length && a.m_height == b.m_height && a.m_offset == b.m_offset;
+  }
+
+ private:
+  double m_length;
+  double m_height;
+  double m_offset;
+};
+
+}  // namespace gs

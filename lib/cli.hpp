@@ -1,0 +1,21 @@
+// Command-line plumbing shared by gs-sim and gs-analyze: exit codes and error reporting.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace gs {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failure = 1;  ///< bad input data, I/O failure, diverged run
+inline constexpr int exit_usage = 2;    ///< malformed command line or parameter
+
+/// Runs body, turning exceptions into one line on stderr ("program: message") and the exit
+/// code of SPEC §6: UsageError and option-parsing errors → 2, everything else → 1.
+int run_command(const std::string& program, const std::function<int()>& body);
+
+/// Parses a frame range "A:B" (half-open, either end optional, negative counts from the end)
+/// into [first, last) for a trajectory of `count` frames. Throws UsageError.
+void parse_range(const std::string& text, long count, long& first, long& last);
+
+}  // namespace gs

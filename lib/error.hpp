@@ -1,0 +1,24 @@
+// Error types: library code throws these; only main() prints them and chooses the exit code.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace gs {
+
+/// Bad data or a failed operation on a file or stream (exit code 1).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A malformed command line or parameter value (exit code 2).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Renders a double with full precision for error messages, so the offending value is exact.
+std::string show(double value);
+
+}  // namespace gs

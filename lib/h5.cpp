@@ -1,0 +1,151 @@
+#include "h5.hpp"
+
+#include "error.hpp"
+
+namespace gs::h5 {
+
+Handle::Handle(hid_t id, Closer closer, const std::string& what) : m_id(id), m_closer(closer) {
+  if (id < 0) throw InputError(what);
+}
+
+void Handle::reset() {
+  if (m_id >= 0 && m_closer) m_closer(m_id);
+  m_id = H5I_INVALID_HID;
+}
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw InputError(what);
+}
+
+void silence_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Handle create_file(const std::string& path) {
+  silence_errors();
+  Handle plist(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create file access list");
+  // The 1.8 format keeps the archive readable by every HDF5 still in use.
+  check(H5Pset_libver_bounds(plist.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST),
+        "cannot set HDF5 format bounds");
+  return {H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, plist.get()), H5Fclose,
+          "cannot create HDF5 file " + path};
+}
+
+Handle open_file(const std::string& path) {
+  silence_errors();
+  return {H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+          "cannot open HDF5 file " + path};
+}
+
+Handle create_group(hid_t loc, const std::string& path) {
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link property list");
+  check(H5Pset_create_intermediate_group(lcpl.get(), 1), "cannot set intermediate groups");
+  return {H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+          "cannot create group " + path};
+}
+
+Handle open_group(hid_t loc, const std::string& path) {
+  return {H5Gopen2(loc, path.c_str(), H5P_DEFAULT), H5Gclose, "missing group " + path};
+}
+
+Handle open_dataset(hid_t loc, const std::string& path) {
+  return {H5Dopen2(loc, path.c_str(), H5P_DEFAULT), H5Dclose, "missing dataset " + path};
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  // Walk the path so that a missing intermediate group answers false instead of failing.
+  std::size_t pos = 0;
+  while (true) {
+    pos = path.find('/', pos + 1);
+    const std::string prefix = path.substr(0, pos);
+    if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
+std::vector<hsize_t> shape(hid_t dataset) {
+  Handle space(H5Dget_space(dataset), H5Sclose, "cannot get dataspace");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) throw InputError("cannot get dataset rank");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+namespace {
+Handle fixed_string_type(std::size_t size) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "cannot copy string type");
+  check(H5Tset_size(type.get(), size == 0 ? 1 : size), "cannot size string type");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "cannot pad string type");
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string charset");
+  return type;
+}
+}  // namespace
+
+void write_string_attribute(hid_t loc, const std::string& name, const std::string& value) {
+  Handle type = fixed_string_type(value.size());
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "cannot create scalar space");
+  Handle attr(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot create attribute " + name);
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(attr.get(), type.get(), padded.data()), "cannot write attribute " + name);
+}
+
+void write_string_array_attribute(hid_t loc, const std::string& name,
+                                  const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size());
+  std::string buffer(width * values.size(), '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) buffer.replace(k * width, values[k].size(), values[k]);
+  Handle type = fixed_string_type(width);
+  const hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "cannot create space");
+  Handle attr(H5Acreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot create attribute " + name);
+  check(H5Awrite(attr.get(), type.get(), buffer.data()), "cannot write attribute " + name);
+}
+
+void write_int_attribute(hid_t loc, const std::string& name, const std::vector<int>& values) {
+  const hsize_t n = values.size();
+  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "cannot create space");
+  Handle attr(H5Acreate2(loc, name.c_str(), H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot create attribute " + name);
+  check(H5Awrite(attr.get(), H5T_NATIVE_INT, values.data()), "cannot write attribute " + name);
+}
+
+std::string read_string_attribute(hid_t loc, const std::string& name) {
+  Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "missing attribute " + name);
+  Handle type(H5Aget_type(attr.get()), H5Tclose, "cannot get type of attribute " + name);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    throw InputError("attribute " + name + " is not a fixed-length string");
+  const std::size_t size = H5Tget_size(type.get());
+  std::string value(size, '\0');
+  Handle memtype = fixed_string_type(size);
+  check(H5Aread(attr.get(), memtype.get(), value.data()), "cannot read attribute " + name);
+  value.resize(value.find('\0') == std::string::npos ? size : value.find('\0'));
+  return value;
+}
+
+std::vector<int> read_int_attribute(hid_t loc, const std::string& name) {
+  Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "missing attribute " + name);
+  Handle space(H5Aget_space(attr.get()), H5Sclose, "cannot get space of attribute " + name);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<int> values(static_cast<std::size_t>(n < 0 ? 0 : n));
+  check(H5Aread(attr.get(), H5T_NATIVE_INT, values.data()), "cannot read attribute " + name);
+  return values;
+}
+
+std::vector<std::string> attribute_names(hid_t loc) {
+  H5O_info_t info;
+  check(H5Oget_info2(loc, &info, H5O_INFO_NUM_ATTRS), "cannot get object info");
+  std::vector<std::string> names;
+  for (hsize_t k = 0; k < info.num_attrs; ++k) {
+    const ssize_t size =
+        H5Aget_name_by_idx(loc, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    std::string name(static_cast<std::size_t>(size), '\0');
+    H5Aget_name_by_idx(loc, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
+    names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace gs::h5

@@ -1,0 +1,85 @@
+// The framed binary stream: pipes between tools and the simulator's crash-safe journal.
+//
+// Layout (little-endian): the 8-byte magic "GSSTRM\r\n", u32 major, u32 minor, then records.
+// A record is a 16-byte header {u32 tag, u64 payload length, u32 CRC-32 of the first 12 bytes}
+// followed by the payload and the CRC-32 of the payload. The header CRC lets a reader reject a
+// damaged length before allocating. The last record has tag END and carries the record count.
+// docs/trajectory-format.md gives each payload field by field.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "trajectory.hpp"
+
+namespace gs {
+
+inline constexpr std::uint32_t stream_major_version = 1;
+inline constexpr std::uint32_t stream_minor_version = 0;
+inline constexpr char stream_magic[8] = {'G', 'S', 'S', 'T', 'R', 'M', '\r', '\n'};
+
+enum class RecordTag : std::uint32_t { parameters = 1, frame = 2, observables = 3, end = 0x454e44 };
+
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
+
+/// Writes a stream to a FILE* (owned unless it is stdout). Each record is flushed whole, so a
+/// killed writer leaves every earlier record readable.
+class StreamWriter final : public TrajectoryWriter {
+ public:
+  /// path "-" writes to stdout.
+  StreamWriter(const std::string& path, const Parameters& parameters, bool append = false);
+  ~StreamWriter() override;
+  StreamWriter(const StreamWriter&) = delete;
+  StreamWriter& operator=(const StreamWriter&) = delete;
+
+  void write(const Frame& frame) override;
+  void write(const Observables& observables) override;
+  using TrajectoryWriter::write;
+  void close() override;
+  /// Flushes and returns the number of bytes written so far (journal checkpoints use it).
+  std::uint64_t flush();
+
+ private:
+  void put_record(RecordTag tag, const std::vector<unsigned char>& payload);
+  std::string m_path;
+  std::FILE* m_file = nullptr;
+  std::uint64_t m_records = 0;
+  std::uint64_t m_bytes = 0;
+  std::vector<unsigned char> m_buffer;
+};
+
+class StreamReader final : public TrajectoryReader {
+ public:
+  /// path "-" reads stdin. Throws InputError if the header is missing or of another version.
+  explicit StreamReader(const std::string& path);
+  ~StreamReader() override;
+  StreamReader(const StreamReader&) = delete;
+  StreamReader& operator=(const StreamReader&) = delete;
+
+  const Parameters& parameters() const override { return m_parameters; }
+  std::optional<Record> next() override;
+  const std::string& problem() const override { return m_problem; }
+  const std::string& source() const override { return m_name; }
+  /// Bytes of complete records consumed so far (including the header).
+  std::uint64_t good_bytes() const { return m_good_bytes; }
+
+ private:
+  enum class Got { record, end, damaged };
+  Got read_record(RecordTag& tag, std::vector<unsigned char>& payload);
+  std::string m_name;
+  std::FILE* m_file = nullptr;
+  Parameters m_parameters;
+  std::string m_problem;
+  bool m_done = false;
+  std::uint64_t m_records = 0;
+  std::uint64_t m_good_bytes = 0;
+  std::vector<unsigned char> m_payload;
+};
+
+/// Truncates a journal to its last complete record (dropping any end record), so that a resumed
+/// run appends to it. Returns the new size in bytes.
+std::uint64_t truncate_stream(const std::string& path, std::uint64_t size);
+
+}  // namespace gs

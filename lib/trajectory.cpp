@@ -1,0 +1,47 @@
+#include "trajectory.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+#include "archive.hpp"
+#include "error.hpp"
+#include "stream.hpp"
+
+namespace gs {
+
+void TrajectoryWriter::write(const Record& record) {
+  std::visit([this](const auto& item) { write(item); }, record);
+}
+
+Format format_for(const std::string& path) {
+  for (const char* ext : {".h5", ".hdf5", ".h5md"}) {
+    const std::size_t n = std::strlen(ext);
+    if (path.size() > n && path.compare(path.size() - n, n, ext) == 0) return Format::archive;
+  }
+  return Format::stream;
+}
+
+std::unique_ptr<TrajectoryReader> open_reader(const std::string& path) {
+  if (path == "-") return std::make_unique<StreamReader>(path);
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw InputError("cannot open " + path + ": " + std::strerror(errno));
+  unsigned char magic[8] = {};
+  const std::size_t got = std::fread(magic, 1, 8, file);
+  std::fclose(file);
+  if (got == 0) throw InputError(path + ": empty file");
+  static constexpr unsigned char hdf5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (got == 8 && std::memcmp(magic, hdf5_signature, 8) == 0)
+    return std::make_unique<ArchiveReader>(path);
+  return std::make_unique<StreamReader>(path);
+}
+
+std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format format,
+                                              const Parameters& parameters) {
+  if (format == Format::archive) {
+    if (path == "-") throw UsageError("an archive cannot be written to stdout; use a stream");
+    return std::make_unique<ArchiveWriter>(path, parameters);
+  }
+  return std::make_unique<StreamWriter>(path, parameters);
+}
+
+}  // namespace gs

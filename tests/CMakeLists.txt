@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(gs_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${GS_TEST_LIBS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label}
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+set(GS_TEST_LIBS gs_lib)
+gs_test(test_box unit test_box.cpp)
+gs_test(test_stream unit test_stream.cpp)
+gs_test(test_archive unit test_archive.cpp)
+target_compile_definitions(test_archive PRIVATE GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

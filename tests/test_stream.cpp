@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "error.hpp"
+#include "fixtures.hpp"
+#include "stream.hpp"
+
+using namespace gs;
+
+namespace {
+
+std::vector<Record> sample_records() {
+  std::vector<Record> records;
+  records.emplace_back(test::random_frame(50, 0, Box(10.0, 8.0, 0.0), 30, 1));
+  records.emplace_back(test::sample(0));
+  records.emplace_back(test::sample(5));
+  records.emplace_back(test::random_frame(50, 10, Box(10.0, 8.5, 3.7), 0, 2));  // no contacts
+  records.emplace_back(test::random_frame(50, 20, Box(10.0, 7.9, -4.99), 45, 3));
+  records.emplace_back(test::sample(20));
+  return records;
+}
+
+Parameters sample_parameters() { return {{"grains", "50"}, {"seed", "1"}, {"note", "a b\tc"}}; }
+
+std::vector<Record> read_all(TrajectoryReader& reader) {
+  std::vector<Record> out;
+  while (auto r = reader.next()) out.push_back(std::move(*r));
+  return out;
+}
+
+std::vector<char> slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void spit(const std::string& path, const std::vector<char>& bytes, std::size_t size) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(size));
+}
+
+}  // namespace
+
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  // The CRC-32/ISO-HDLC check value of "123456789" is 0xCBF43926 (the catalogue's definition).
+  EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
+}
+
+TEST(Stream, StreamRoundTripsExactly) {
+  test::TempDir dir;
+  const auto records = sample_records();
+  {
+    StreamWriter writer(dir / "a.gs", sample_parameters());
+    for (const auto& r : records) writer.write(r);
+    writer.close();
+  }
+  StreamReader reader(dir / "a.gs");
+  EXPECT_EQ(reader.parameters(), sample_parameters());
+  EXPECT_EQ(read_all(reader), records);
+  EXPECT_TRUE(reader.problem().empty()) << reader.problem();
+}
+
+TEST(Stream, TruncatedStreamKeepsCompleteFrames) {
+  test::TempDir dir;
+  const auto records = sample_records();
+  std::vector<std::uint64_t> ends;  // file size after each record
+  {
+    StreamWriter writer(dir / "full.gs", sample_parameters());
+    for (const auto& r : records) {
+      writer.write(r);
+      ends.push_back(writer.flush());
+    }
+    writer.close();
+  }
+  const auto bytes = slurp(dir / "full.gs");
+  // Every byte offset inside the last frame record (records[4]) and the records after it.
+  for (std::uint64_t cut = ends[3]; cut < bytes.size(); ++cut) {
+    spit(dir / "cut.gs", bytes, cut);
+    StreamReader reader(dir / "cut.gs");
+    const auto got = read_all(reader);
+    std::size_t complete = 0;
+    while (complete < ends.size() && ends[complete] <= cut) ++complete;
+    ASSERT_EQ(got.size(), complete) << "cut at " << cut;
+    for (std::size_t k = 0; k < complete; ++k) EXPECT_EQ(got[k], records[k]);
+    EXPECT_FALSE(reader.problem().empty()) << "cut at " << cut << " not reported";
+  }
+}
+
+TEST(Stream, FlippedByteIsCaughtByCrc) {
+  test::TempDir dir;
+  const auto records = sample_records();
+  std::uint64_t start_of_last = 0;
+  {
+    StreamWriter writer(dir / "full.gs", sample_parameters());
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      if (k == 4) start_of_last = writer.flush();
+      writer.write(records[k]);
+    }
+    writer.close();
+  }
+  auto bytes = slurp(dir / "full.gs");
+  for (std::uint64_t at : {start_of_last + 2, start_of_last + 7, start_of_last + 40,
+                           start_of_last + 500}) {
+    auto damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x10);
+    spit(dir / "bad.gs", damaged, damaged.size());
+    StreamReader reader(dir / "bad.gs");
+    const auto got = read_all(reader);
+    EXPECT_EQ(got.size(), 4u) << "flip at " << at;
+    EXPECT_NE(reader.problem().find("CRC"), std::string::npos) << reader.problem();
+  }
+}
+
+TEST(Stream, RejectsForeignFilesAndOtherVersions) {
+  test::TempDir dir;
+  spit(dir / "text.gs", std::vector<char>{'h', 'e', 'l', 'l', 'o'}, 5);
+  EXPECT_THROW(StreamReader(dir / "text.gs"), InputError);
+  {
+    StreamWriter writer(dir / "v.gs", {});
+    writer.close();
+  }
+  auto bytes = slurp(dir / "v.gs");
+  bytes[8] = 9;  // major version
+  spit(dir / "v.gs", bytes, bytes.size());
+  try {
+    StreamReader reader(dir / "v.gs");
+    FAIL() << "version 9 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("v.gs"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Frame, ValidateNamesTheOffendingParticle) {
+  auto f = test::random_frame(10, 3, Box(5.0, 5.0, 1.0), 2, 9);
+  EXPECT_NO_THROW(f.validate());
+  f.radius[4] = -0.5;
+  try {
+    f.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-0.5"), std::string::npos) << e.what();
+  }
+  f.radius[4] = 0.5;
+  f.position[7].x = NAN;
+  EXPECT_THROW(f.validate(), InputError);
+  f.position[7] = {5.0, 1.0};  // x = L is outside [0, L)
+  EXPECT_THROW(f.validate(), InputError);
+  f.position[7] = {1.0, 1.0};
+  f.velocity[2].y = INFINITY;
+  EXPECT_THROW(f.validate(), InputError);
+}
