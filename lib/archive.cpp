@@ -45,6 +45,16 @@ std::string parent(std::string_view path) {
   return std::string(path.substr(0, path.rfind('/')));
 }
 
+/// Creates every missing group on the way to `path`, top down, so that each gets our group
+/// properties (no modification times) instead of the defaults of implicit creation.
+void ensure_groups(hid_t file, std::string_view path) {
+  std::size_t pos = 0;
+  while ((pos = path.find('/', pos + 1)) != std::string_view::npos) {
+    const std::string prefix(path.substr(0, pos));
+    if (!h5::exists(file, prefix)) h5::create_group(file, prefix);
+  }
+}
+
 std::string show_shape(const std::vector<hsize_t>& dims) {
   std::string s;
   for (hsize_t d : dims) s += "[" + std::to_string(d) + "]";
@@ -147,8 +157,11 @@ void ArchiveWriter::create_series(Series series) {
               path + ": cannot set chunks");
     h5::check(H5Pset_shuffle(dcpl.get()), path + ": cannot set shuffle");
     h5::check(H5Pset_deflate(dcpl.get(), 1), path + ": cannot set deflate");
+    // No modification times: the same content gives the same bytes (resumed runs compare so).
+    h5::check(H5Pset_obj_track_times(dcpl.get(), 0), path + ": cannot disable times");
     h5::Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link properties");
     h5::check(H5Pset_create_intermediate_group(lcpl.get(), 1), "cannot set intermediate groups");
+    ensure_groups(f, path);
     set.dataset = h5::Handle(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(),
                                         lcpl.get(), dcpl.get(), H5P_DEFAULT),
                              H5Dclose, m_temp + ": cannot create dataset " + path);
@@ -202,8 +215,10 @@ void ArchiveWriter::write(const Frame& frame) {
       const hsize_t n = frame.size();
       const std::string path(d.path);
       h5::Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, path + ": no dataspace");
+      h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
+      h5::check(H5Pset_obj_track_times(dcpl.get(), 0), path + ": cannot disable times");
       h5::Handle set(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(), H5P_DEFAULT,
-                                H5P_DEFAULT, H5P_DEFAULT),
+                                dcpl.get(), H5P_DEFAULT),
                      H5Dclose, m_temp + ": cannot create dataset " + path);
       const void* data = d.path.ends_with("radius") ? static_cast<const void*>(m_radius.data())
                          : d.path.ends_with("mass") ? static_cast<const void*>(m_mass.data())

@@ -25,7 +25,9 @@ Handle create_file(const std::string& path) {
   // The 1.8 format keeps the archive readable by every HDF5 still in use.
   check(H5Pset_libver_bounds(plist.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST),
         "cannot set HDF5 format bounds");
-  return {H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, plist.get()), H5Fclose,
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "cannot create file creation list");
+  check(H5Pset_obj_track_times(fcpl.get(), 0), "cannot disable root group times");
+  return {H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), plist.get()), H5Fclose,
           "cannot create HDF5 file " + path};
 }
 
@@ -38,7 +40,9 @@ Handle open_file(const std::string& path) {
 Handle create_group(hid_t loc, const std::string& path) {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link property list");
   check(H5Pset_create_intermediate_group(lcpl.get(), 1), "cannot set intermediate groups");
-  return {H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "cannot create group property list");
+  check(H5Pset_obj_track_times(gcpl.get(), 0), "cannot disable group times");
+  return {H5Gcreate2(loc, path.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose,
           "cannot create group " + path};
 }
 

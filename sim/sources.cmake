@@ -1,0 +1,10 @@
+add_library(gs_engine STATIC
+  sim/parameters.cpp
+  sim/simulation.cpp
+)
+target_include_directories(gs_engine PUBLIC sim)
+target_link_libraries(gs_engine PUBLIC gs_lib OpenMP::OpenMP_CXX)
+
+add_executable(gs_sim sim/main.cpp)
+target_link_libraries(gs_sim PRIVATE gs_engine)
+set_target_properties(gs_sim PROPERTIES OUTPUT_NAME gs-sim)

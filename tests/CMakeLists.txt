@@ -14,3 +14,9 @@ gs_test(test_box unit test_box.cpp)
 gs_test(test_stream unit test_stream.cpp)
 gs_test(test_archive unit test_archive.cpp)
 target_compile_definitions(test_archive PRIVATE GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(GS_TEST_LIBS gs_engine)
+gs_test(test_sim unit test_sim.cpp)
+
+add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+         $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
+set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,0 +1,637 @@
+#include "simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+
+#include "error.hpp"
+
+namespace gs::sim {
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+/// Fixed block length of reductions: sums do not depend on the thread count.
+constexpr std::size_t reduction_block = 4096;
+
+}  // namespace
+
+Simulation::Simulation(const SimParameters& parameters) : m_parameters(parameters) {
+  m_parameters.validate();
+  random_start();
+  initialise_derived();
+  rebuild_pairs();
+  compute_forces();
+}
+
+Simulation::Simulation(const SimParameters& parameters, const Frame& start)
+    : m_parameters(parameters) {
+  m_parameters.validate();
+  start.validate();
+  if (static_cast<std::int64_t>(start.size()) != m_parameters.grains)
+    m_parameters.grains = static_cast<std::int64_t>(start.size());
+  m_box = start.box;
+  m_position = start.position;
+  m_velocity = start.velocity;
+  m_omega = start.angular_velocity;
+  m_radius = start.radius;
+  m_mass = start.mass;
+  m_id = start.id;
+  m_strain = 0.0;
+  initialise_derived();
+  rebuild_pairs();
+  compute_forces();
+}
+
+void Simulation::initialise_derived() {
+  const std::size_t n = m_position.size();
+  m_inertia.resize(n);
+  for (std::size_t k = 0; k < n; ++k) m_inertia[k] = 0.5 * m_mass[k] * m_radius[k] * m_radius[k];
+  m_force.assign(n, Vec2{});
+  m_torque.assign(n, 0.0);
+  // The lightest pair sets t_c: its collision is the shortest.
+  const double lightest = *std::min_element(m_mass.begin(), m_mass.end());
+  m_scales = contact_scales(m_parameters, 0.5 * lightest);
+  if (!(m_scales.dt < m_scales.stability_limit))
+    throw UsageError("--time-step " + show(m_parameters.time_step) + " gives dt = " +
+                     show(m_scales.dt) + " above the stability bound 2/omega_max = " +
+                     show(m_scales.stability_limit) + " (dt/t_c < " +
+                     show(m_scales.stability_limit / m_scales.collision_time) + ")");
+  m_law = {m_parameters.stiffness, m_parameters.stiffness * m_parameters.stiffness_ratio,
+           m_parameters.friction};
+  const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
+  const double reach = 2.0 * max_radius + m_parameters.skin;
+  if (!(3.0 * reach <= m_box.length()) || !(3.0 * reach <= m_box.height()))
+    throw UsageError("the cell " + show(m_box.length()) + " x " + show(m_box.height()) +
+                     " is too small for the neighbour search (needs 3 (d_max + skin) = " +
+                     show(3.0 * reach) + " each way); use more --grains");
+}
+
+void Simulation::random_start() {
+  const auto n = static_cast<std::size_t>(m_parameters.grains);
+  std::mt19937_64 rng(m_parameters.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  m_radius.resize(n);
+  double area = 0.0;
+  for (auto& r : m_radius) {
+    const double d = m_parameters.diameter_min +
+                     (m_parameters.diameter_max - m_parameters.diameter_min) * uniform(rng);
+    r = 0.5 * d;
+    area += pi * r * r;
+  }
+  // Uniform density chosen so that the mean mass is exactly m = 1.
+  const double density = static_cast<double>(n) / area;
+  m_mass.resize(n);
+  for (std::size_t k = 0; k < n; ++k) m_mass[k] = density * pi * m_radius[k] * m_radius[k];
+  // L from the aspect ratio at the expected dense solid fraction 0.8; H from the dilute start.
+  const double length = std::sqrt(area / 0.8 * m_parameters.aspect_ratio);
+  const double height = area / (m_parameters.initial_solid_fraction * length);
+  m_box = Box(length, height, 0.0);
+  // Random sequential deposition without contact, on a grid of cells at least d_max wide.
+  const double cell = m_parameters.diameter_max;
+  const int nx = std::max(1, static_cast<int>(length / cell));
+  const int ny = std::max(1, static_cast<int>(height / cell));
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx) * ny);
+  m_position.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    bool placed = false;
+    for (int attempt = 0; attempt < 100000 && !placed; ++attempt) {
+      const Vec2 r{uniform(rng) * length, uniform(rng) * height};
+      const int cx = std::min(nx - 1, static_cast<int>(r.x / length * nx));
+      const int cy = std::min(ny - 1, static_cast<int>(r.y / height * ny));
+      bool free = true;
+      for (int dy = -1; dy <= 1 && free; ++dy)
+        for (int dx = -1; dx <= 1 && free; ++dx) {
+          const auto& bin = grid[static_cast<std::size_t>(((cy + dy + ny) % ny) * nx + (cx + dx + nx) % nx)];
+          for (std::uint32_t other : bin)
+            if (norm2(m_box.minimum_image(m_position[other] - r)) <
+                (m_radius[k] + m_radius[other]) * (m_radius[k] + m_radius[other])) {
+              free = false;
+              break;
+            }
+        }
+      if (free) {
+        m_position[k] = r;
+        grid[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<std::uint32_t>(k));
+        placed = true;
+      }
+    }
+    if (!placed)
+      throw UsageError("cannot deposit grain " + std::to_string(k) + " without contact at solid "
+                       "fraction " + show(m_parameters.initial_solid_fraction));
+  }
+  const double rate = m_parameters.inertial_number;
+  m_velocity.resize(n);
+  m_omega.assign(n, -0.5 * rate);  // the mean spin of simple shear
+  for (std::size_t k = 0; k < n; ++k) m_velocity[k] = {rate * (m_position[k].y - 0.5 * height), 0.0};
+  m_id.resize(n);
+  for (std::size_t k = 0; k < n; ++k) m_id[k] = static_cast<std::int64_t>(k);
+}
+
+// --- neighbour list --------------------------------------------------------------------------
+
+void Simulation::rebuild_pairs() {
+  const std::size_t n = size();
+  const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
+  const double reach = 2.0 * max_radius + m_parameters.skin;
+  const double length = m_box.length(), height = m_box.height();
+  if (!(3.0 * reach <= length) || !(3.0 * reach <= height))
+    throw Divergence(m_step, "the cell (" + show(length) + " x " + show(height) +
+                                 ") became smaller than 3 interaction ranges");
+  const int nx = static_cast<int>(length / reach), ny = static_cast<int>(height / reach);
+  const double wx = length / nx, wy = height / ny;
+  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(nx) * ny + 1, 0), cell_of(n),
+      sorted(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int cx = std::min(nx - 1, static_cast<int>(m_position[k].x / wx));
+    const int cy = std::min(ny - 1, static_cast<int>(m_position[k].y / wy));
+    cell_of[k] = static_cast<std::uint32_t>(cy * nx + cx);
+    ++cell_start[cell_of[k] + 1];
+  }
+  for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) sorted[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
+  }
+  // Candidates j > i from the three rows around i; across the top (bottom) boundary the row of
+  // images is shifted by +δ (−δ), so the x range of cells to visit moves with it.
+  std::vector<std::vector<std::uint32_t>> found(n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 ri = m_position[i];
+    const int cy = static_cast<int>(cell_of[i]) / nx;
+    auto& mine = found[i];
+    for (int dy = -1; dy <= 1; ++dy) {
+      int row = cy + dy;
+      double shift = 0.0;
+      if (row == ny) { row = 0; shift = m_box.offset(); }
+      if (row == -1) { row = ny - 1; shift = -m_box.offset(); }
+      // Image x = x_j + shift must lie within reach of x_i.
+      const int first = static_cast<int>(std::floor((ri.x - shift - reach) / wx));
+      const int last = static_cast<int>(std::floor((ri.x - shift + reach) / wx));
+      for (int c = first; c <= last && c < first + nx; ++c) {
+        const int cx = ((c % nx) + nx) % nx;
+        const std::size_t bin = static_cast<std::size_t>(row * nx + cx);
+        for (std::uint32_t s = cell_start[bin]; s < cell_start[bin + 1]; ++s) {
+          const std::uint32_t j = sorted[s];
+          if (j <= i) continue;
+          const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
+          if (norm2(m_box.minimum_image(m_position[j] - ri)) < cutoff * cutoff) mine.push_back(j);
+        }
+      }
+    }
+    std::sort(mine.begin(), mine.end());
+    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+  }
+  // Assemble in (i, j) order and carry tangential springs over from the previous list.
+  std::vector<std::uint32_t> pi_new, pj_new;
+  std::vector<double> xi_new, h_new;
+  std::size_t total = 0;
+  for (const auto& f : found) total += f.size();
+  pi_new.reserve(total);
+  pj_new.reserve(total);
+  xi_new.reserve(total);
+  std::size_t old = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t j : found[i]) {
+      while (old < m_pair_i.size() &&
+             (m_pair_i[old] < i || (m_pair_i[old] == i && m_pair_j[old] < j)))
+        ++old;
+      const bool kept = old < m_pair_i.size() && m_pair_i[old] == i && m_pair_j[old] == j;
+      pi_new.push_back(static_cast<std::uint32_t>(i));
+      pj_new.push_back(j);
+      xi_new.push_back(kept ? m_pair_xi[old] : 0.0);
+      h_new.push_back(kept ? m_pair_h[old] : 0.0);
+    }
+  m_pair_i = std::move(pi_new);
+  m_pair_j = std::move(pj_new);
+  m_pair_xi = std::move(xi_new);
+  m_pair_h = std::move(h_new);
+  finish_pairs();
+}
+
+void Simulation::finish_pairs() {
+  const std::size_t n = size();
+  const std::size_t pairs = m_pair_i.size();
+  m_pair_constants.resize(pairs);
+  const double kn = m_parameters.stiffness;
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
+    const double reduced = m_mass[i] * m_mass[j] / (m_mass[i] + m_mass[j]);
+    const double dij = 4.0 * m_radius[i] * m_radius[j] / (m_radius[i] + m_radius[j]);
+    m_pair_constants[p] = {2.0 * m_scales.damping_ratio * std::sqrt(reduced * kn),
+                           m_scales.surface_energy * std::sqrt(2.0 * dij)};
+  }
+  m_pair_force.assign(pairs, Vec2{});
+  m_pair_branch.assign(pairs, Vec2{});
+  m_pair_fn.assign(pairs, 0.0);
+  m_pair_ft.assign(pairs, 0.0);
+  m_pair_h.resize(pairs, 0.0);  // kept: the previous overlap tells a new contact
+  // Per-grain pair lists in pair order; bit 31 marks "this grain is j".
+  m_grain_offset.assign(n + 1, 0);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    ++m_grain_offset[m_pair_i[p] + 1];
+    ++m_grain_offset[m_pair_j[p] + 1];
+  }
+  for (std::size_t k = 1; k <= n; ++k) m_grain_offset[k] += m_grain_offset[k - 1];
+  m_grain_pairs.resize(2 * pairs);
+  std::vector<std::uint32_t> fill(m_grain_offset.begin(), m_grain_offset.end() - 1);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    m_grain_pairs[fill[m_pair_i[p]]++] = static_cast<std::uint32_t>(p);
+    m_grain_pairs[fill[m_pair_j[p]]++] = static_cast<std::uint32_t>(p) | 0x80000000u;
+  }
+  m_reference = m_position;
+  m_lattice_drift = 0.0;
+  ++m_rebuilds;
+}
+
+bool Simulation::needs_rebuild() const {
+  double max_move2 = 0.0;
+  const std::size_t n = size();
+#pragma omp parallel for reduction(max : max_move2) schedule(static)
+  for (std::size_t k = 0; k < n; ++k)
+    max_move2 = std::max(max_move2, norm2(m_box.minimum_image(m_position[k] - m_reference[k])));
+  // A pair's separation changes by at most both displacements plus the image-lattice change.
+  return 2.0 * std::sqrt(max_move2) + m_lattice_drift >= m_parameters.skin;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::neighbour_pairs() const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::size_t p = 0; p < m_pair_i.size(); ++p) out.emplace_back(m_pair_i[p], m_pair_j[p]);
+  return out;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pairs() const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  const Vec2 a{m_box.length(), 0.0}, b{m_box.offset(), m_box.height()};
+  for (std::uint32_t i = 0; i < size(); ++i)
+    for (std::uint32_t j = i + 1; j < size(); ++j) {
+      // Search the images explicitly rather than trusting the minimum image.
+      double best = 1e300;
+      for (int u = -2; u <= 2; ++u)
+        for (int v = -2; v <= 2; ++v)
+          best = std::min(best, norm2(m_position[j] - m_position[i] + double(u) * a + double(v) * b));
+      const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
+      if (best < cutoff * cutoff) out.emplace_back(i, j);
+    }
+  return out;
+}
+
+// --- forces ----------------------------------------------------------------------------------
+
+void Simulation::compute_forces() {
+  const std::size_t pairs = m_pair_i.size();
+  const double shear_velocity = m_scales.shear_rate * m_box.height();  // of the image above
+  const double dilation_rate = m_height_rate / m_box.height();
+  const double dt = m_scales.dt, half_dt = 0.5 * dt;
+  bool diverged = false;
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
+    int row = 0;
+    const Vec2 dr = m_box.minimum_image(m_position[j] - m_position[i], row);
+    m_pair_branch[p] = dr;
+    const double reach = m_radius[i] + m_radius[j];
+    const double dist2 = norm2(dr);
+    const bool touching_before = m_pair_h[p] > 0;
+    if (!(dist2 < reach * reach)) {
+      m_pair_xi[p] = 0.0;  // the contact opened: its spring is forgotten
+      m_pair_force[p] = {};
+      m_pair_fn[p] = m_pair_ft[p] = m_pair_h[p] = 0.0;
+      if (!touching_before) continue;
+      // Opened during the last step: the dashpot impulse of the part of this window the
+      // contact still filled (ContactLaw::dashpot_weight). Not a contact for the output.
+      const double dist = std::sqrt(dist2);
+      const Vec2 n = (1.0 / dist) * dr;
+      const Vec2 dv = m_velocity[j] - m_velocity[i] +
+                      Vec2{-row * shear_velocity, dilation_rate * dr.y} +
+                      half_dt * ((1.0 / m_mass[j]) * m_force[j] - (1.0 / m_mass[i]) * m_force[i]);
+      const double dh_dt = -dot(dv, n);
+      const double fn = ContactLaw::opened_weight(dist - reach, dh_dt, dt) *
+                        m_pair_constants[p].damping * dh_dt;
+      m_pair_force[p] = fn * n;
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const Vec2 n = (1.0 / dist) * dr, t = perp(n);
+    const double h = reach - dist;
+    // Relative velocity of j's image: the image row moves with −row (γ̇H, 0), and the affine
+    // dilation of the cell adds (0, Ḣ/H dr_y).
+    const Vec2 dv = m_velocity[j] - m_velocity[i] +
+                    Vec2{-row * shear_velocity, dilation_rate * dr.y};
+    // The stored velocities are at t + dt/2 (velocity Verlet). The slip over the step uses them
+    // (midpoint rule); the dashpot needs dh/dt at t + dt, predicted with the last forces, or its
+    // lag of dt/2 would cost a first-order error in the restitution.
+    const Vec2 dv_end = dv + half_dt * ((1.0 / m_mass[j]) * m_force[j] - (1.0 / m_mass[i]) * m_force[i]);
+    const double dh_dt = -dot(dv_end, n);
+    const double slip = dot(dv, t) - (m_omega[i] * m_radius[i] + m_omega[j] * m_radius[j]);
+    const auto f = m_law.evaluate(m_pair_constants[p], h, dh_dt, slip * dt, dt, touching_before,
+                                  m_pair_xi[p]);
+    m_pair_force[p] = f.normal_force * n + f.tangential_force * t;
+    m_pair_fn[p] = f.normal_force;
+    m_pair_ft[p] = f.tangential_force;
+    m_pair_h[p] = h;
+    if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
+        h > 0.5 * std::min(m_radius[i], m_radius[j])) {
+#pragma omp atomic write
+      diverged = true;
+    }
+  }
+  if (diverged) {
+    for (std::size_t p = 0; p < pairs; ++p) {
+      const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
+      if (!std::isfinite(m_pair_fn[p]) || !std::isfinite(m_pair_ft[p]))
+        throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
+                                     std::to_string(j));
+      if (m_pair_h[p] > 0.5 * std::min(m_radius[i], m_radius[j]))
+        throw Divergence(m_step, "overlap " + show(m_pair_h[p]) + " between grains " +
+                                     std::to_string(i) + " and " + std::to_string(j) +
+                                     " exceeds half the smaller radius (time step too large?)");
+    }
+  }
+  const std::size_t n = size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec2 f{};
+    double torque = 0.0;
+    for (std::uint32_t e = m_grain_offset[k]; e < m_grain_offset[k + 1]; ++e) {
+      const std::uint32_t tagged = m_grain_pairs[e];
+      const std::uint32_t p = tagged & 0x7FFFFFFFu;
+      // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
+      if (tagged & 0x80000000u) f += m_pair_force[p];
+      else f -= m_pair_force[p];
+      torque -= m_radius[k] * m_pair_ft[p];
+    }
+    m_force[k] = f;
+    m_torque[k] = torque;
+  }
+  // Stress: contact part Σ f ⊗ r_ij + kinetic part Σ m δv ⊗ δv, in fixed blocks.
+  const std::size_t blocks = (std::max(pairs, n) + reduction_block - 1) / reduction_block;
+  std::vector<std::array<double, 4>> partial(blocks, {0, 0, 0, 0});
+  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    auto& s = partial[b];
+    for (std::size_t p = b * reduction_block; p < std::min(pairs, (b + 1) * reduction_block); ++p) {
+      const Vec2 f = m_pair_force[p], l = m_pair_branch[p];
+      s[0] += f.x * l.x; s[1] += f.x * l.y; s[2] += f.y * l.x; s[3] += f.y * l.y;
+    }
+    for (std::size_t k = b * reduction_block; k < std::min(n, (b + 1) * reduction_block); ++k) {
+      const Vec2 dv{m_velocity[k].x - rate * (m_position[k].y - half_height), m_velocity[k].y};
+      const double m = m_mass[k];
+      s[0] += m * dv.x * dv.x; s[1] += m * dv.x * dv.y; s[2] += m * dv.y * dv.x; s[3] += m * dv.y * dv.y;
+    }
+  }
+  double total[4] = {0, 0, 0, 0};
+  for (const auto& s : partial)
+    for (int c = 0; c < 4; ++c) total[c] += s[c];
+  for (int c = 0; c < 4; ++c) m_stress[c] = total[c] / m_box.area();
+}
+
+// --- integration -----------------------------------------------------------------------------
+
+void Simulation::drift() {
+  const double dt = m_scales.dt, rate = m_scales.shear_rate;
+  const double old_height = m_box.height();
+  // Pressure control (SPEC §3): the cell expands when over-pressured.
+  double new_height = old_height;
+  if (m_pressure_control && std::isfinite(m_parameters.pressure_damping)) {
+    m_height_rate = (m_stress[3] - 1.0) * m_box.length() / m_parameters.pressure_damping;
+    new_height = old_height + dt * m_height_rate;
+    if (!(new_height > 0))
+      throw Divergence(m_step, "cell height became " + show(new_height));
+  } else {
+    m_height_rate = 0.0;
+  }
+  const double scale = new_height / old_height;
+  m_box.set_height(new_height);
+  const std::size_t n = size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec2& r = m_position[k];
+    Vec2& v = m_velocity[k];
+    // Grains follow the cell affinely in y, and the mean shear flow with them.
+    const double y_old = r.y;
+    r.y *= scale;
+    v.x += rate * ((r.y - 0.5 * new_height) - (y_old - 0.5 * old_height));
+    r += dt * v;
+  }
+  m_box.set_offset(m_box.offset() + rate * new_height * dt);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const Crossings c = m_box.wrap(m_position[k]);
+    m_velocity[k].x -= c.y * rate * new_height;  // Lees–Edwards velocity jump
+  }
+  m_lattice_drift += std::abs(rate * new_height * dt) + std::abs(new_height - old_height);
+}
+
+void Simulation::step() {
+  const double half = 0.5 * m_scales.dt;
+  const std::size_t n = size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    m_velocity[k] += (half / m_mass[k]) * m_force[k];
+    m_omega[k] += half / m_inertia[k] * m_torque[k];
+  }
+  drift();
+  if (needs_rebuild()) rebuild_pairs();
+  compute_forces();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    m_velocity[k] += (half / m_mass[k]) * m_force[k];
+    m_omega[k] += half / m_inertia[k] * m_torque[k];
+  }
+  ++m_step;
+  m_time += m_scales.dt;
+  m_strain += m_scales.shear_rate * m_scales.dt;
+}
+
+// --- output ----------------------------------------------------------------------------------
+
+Frame Simulation::frame() const {
+  Frame f;
+  f.step = m_step;
+  f.time = m_time;
+  f.strain = m_strain;
+  f.box = m_box;
+  f.position = m_position;
+  f.velocity = m_velocity;
+  f.angular_velocity = m_omega;
+  f.radius = m_radius;
+  f.mass = m_mass;
+  f.id = m_id;
+  for (std::size_t p = 0; p < m_pair_i.size(); ++p)
+    if (m_pair_h[p] > 0)
+      f.contacts.push_back(m_pair_i[p], m_pair_j[p], m_pair_fn[p], m_pair_ft[p], m_pair_h[p]);
+  return f;
+}
+
+Observables Simulation::observe() const {
+  Observables o;
+  o.step = m_step;
+  o.time = m_time;
+  o.strain = m_strain;
+  // Kinetic part with the full-step velocities (the stored σ used half-step ones).
+  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
+  double kinetic[4] = {0, 0, 0, 0}, grain_area = 0.0, energy = 0.0;
+  for (std::size_t k = 0; k < size(); ++k) {
+    const Vec2 dv{m_velocity[k].x - rate * (m_position[k].y - half_height), m_velocity[k].y};
+    const double m = m_mass[k];
+    kinetic[0] += m * dv.x * dv.x; kinetic[1] += m * dv.x * dv.y;
+    kinetic[2] += m * dv.y * dv.x; kinetic[3] += m * dv.y * dv.y;
+    energy += 0.5 * m * norm2(dv);
+    grain_area += pi * m_radius[k] * m_radius[k];
+  }
+  double contact[4] = {0, 0, 0, 0};
+  std::size_t contacts = 0;
+  for (std::size_t p = 0; p < m_pair_i.size(); ++p) {
+    const Vec2 f = m_pair_force[p], l = m_pair_branch[p];
+    contact[0] += f.x * l.x; contact[1] += f.x * l.y; contact[2] += f.y * l.x; contact[3] += f.y * l.y;
+    if (m_pair_h[p] > 0) ++contacts;
+  }
+  for (int c = 0; c < 4; ++c) o.stress[c] = (contact[c] + kinetic[c]) / m_box.area();
+  o.pressure = o.stress[3];
+  o.solid_fraction = grain_area / m_box.area();
+  o.height = m_box.height();
+  o.coordination = 2.0 * static_cast<double>(contacts) / static_cast<double>(size());
+  o.kinetic_energy = energy;
+  return o;
+}
+
+// --- checkpoints -----------------------------------------------------------------------------
+
+namespace {
+
+constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '1'};
+
+class Binary {
+ public:
+  explicit Binary(std::fstream& file, const std::string& path) : m_file(file), m_path(path) {}
+  template <class T>
+  void put(const T& v) { m_file.write(reinterpret_cast<const char*>(&v), sizeof v); }
+  template <class T>
+  void put(const std::vector<T>& v) {
+    put(static_cast<std::uint64_t>(v.size()));
+    m_file.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+  void put(const std::string& s) {
+    put(static_cast<std::uint64_t>(s.size()));
+    m_file.write(s.data(), static_cast<std::streamsize>(s.size()));
+  }
+  template <class T>
+  void get(T& v) {
+    m_file.read(reinterpret_cast<char*>(&v), sizeof v);
+    if (!m_file) throw InputError(m_path + ": truncated checkpoint");
+  }
+  template <class T>
+  void get(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    get(n);
+    if (n > (std::uint64_t(1) << 34)) throw InputError(m_path + ": corrupt checkpoint");
+    v.resize(n);
+    m_file.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!m_file) throw InputError(m_path + ": truncated checkpoint");
+  }
+  void get(std::string& s) {
+    std::uint64_t n = 0;
+    get(n);
+    if (n > (1u << 20)) throw InputError(m_path + ": corrupt checkpoint");
+    s.resize(n);
+    m_file.read(s.data(), static_cast<std::streamsize>(n));
+    if (!m_file) throw InputError(m_path + ": truncated checkpoint");
+  }
+
+ private:
+  std::fstream& m_file;
+  const std::string& m_path;
+};
+
+}  // namespace
+
+void Simulation::save_checkpoint(const std::string& path, const std::vector<std::int64_t>& extra) const {
+  const std::string temp = path + ".tmp";
+  {
+    std::fstream file(temp, std::ios::out | std::ios::binary | std::ios::trunc);
+    if (!file) throw InputError("cannot write checkpoint " + temp);
+    Binary out(file, temp);
+    file.write(checkpoint_magic, 8);
+    const Parameters p = m_parameters.to_parameters();
+    out.put(static_cast<std::uint64_t>(p.size()));
+    for (const auto& [k, v] : p) { out.put(k); out.put(v); }
+    out.put(m_pressure_control);
+    out.put(m_step); out.put(m_time); out.put(m_strain); out.put(m_height_rate);
+    out.put(m_box.length()); out.put(m_box.height()); out.put(m_box.offset());
+    out.put(m_position); out.put(m_velocity); out.put(m_force);
+    out.put(m_omega); out.put(m_torque); out.put(m_radius); out.put(m_mass); out.put(m_id);
+    out.put(m_pair_i); out.put(m_pair_j); out.put(m_pair_xi); out.put(m_pair_h);
+    out.put(m_reference); out.put(m_lattice_drift);
+    out.put(std::vector<double>(m_stress, m_stress + 4));
+    out.put(extra);
+    file.flush();
+    if (!file) throw InputError("cannot write checkpoint " + temp);
+  }
+  std::filesystem::rename(temp, path);
+}
+
+Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std::int64_t>& extra) {
+  std::fstream file(path, std::ios::in | std::ios::binary);
+  if (!file) throw InputError("cannot open checkpoint " + path);
+  char magic[8];
+  file.read(magic, 8);
+  if (!file || std::memcmp(magic, checkpoint_magic, 8) != 0)
+    throw InputError(path + ": not a gs-sim checkpoint");
+  Binary in(file, path);
+  Simulation s;
+  std::uint64_t count = 0;
+  in.get(count);
+  Parameters p;
+  for (std::uint64_t k = 0; k < count && k < 1000; ++k) {
+    std::string key, value;
+    in.get(key);
+    in.get(value);
+    p[key] = value;
+  }
+  s.m_parameters = SimParameters::from_parameters(p);
+  in.get(s.m_pressure_control);
+  in.get(s.m_step); in.get(s.m_time); in.get(s.m_strain); in.get(s.m_height_rate);
+  double length, height, offset;
+  in.get(length); in.get(height); in.get(offset);
+  s.m_box = Box(length, height, offset);
+  in.get(s.m_position); in.get(s.m_velocity); in.get(s.m_force);
+  in.get(s.m_omega); in.get(s.m_torque); in.get(s.m_radius); in.get(s.m_mass); in.get(s.m_id);
+  std::vector<std::uint32_t> pair_i, pair_j;
+  std::vector<double> pair_xi, pair_h;
+  in.get(pair_i); in.get(pair_j); in.get(pair_xi); in.get(pair_h);
+  std::vector<Vec2> reference;
+  double drift;
+  in.get(reference); in.get(drift);
+  std::vector<double> stress;
+  in.get(stress);
+  in.get(extra);
+  auto forces = s.m_force;
+  auto torques = s.m_torque;
+  s.initialise_derived();
+  s.m_force = std::move(forces);
+  s.m_torque = std::move(torques);
+  // Rebuild the derived pair data from the saved list, then restore the list bookkeeping so
+  // that the next rebuild happens at the same step as in the uninterrupted run.
+  s.m_pair_i = pair_i;
+  s.m_pair_j = pair_j;
+  s.m_pair_xi = pair_xi;
+  s.m_pair_h = pair_h;
+  s.finish_pairs();
+  s.m_reference = std::move(reference);
+  s.m_lattice_drift = drift;
+  std::copy(stress.begin(), stress.end(), s.m_stress);
+  return s;
+}
+
+}  // namespace gs::sim

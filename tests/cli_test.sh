@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Command-line contract of SPEC §6: --help everywhere, exit codes 0/1/2, data only on stdout,
+# pipes, and kill -9 + --resume giving the uninterrupted run's bytes.
+# Usage: cli_test.sh GS_SIM GS_ANALYZE
+set -u
+sim=$1
+analyze=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+passed=0
+failed=0
+check() {  # check NAME EXPECTED_CODE COMMAND...: the exit code, and one line on stderr if failing
+  local name=$1 expected=$2
+  shift 2
+  "$@" >out.txt 2>err.txt
+  local code=$?
+  if [ "$code" -ne "$expected" ]; then
+    echo "FAIL $name: exit $code, expected $expected"; cat err.txt; failed=$((failed + 1)); return
+  fi
+  if [ "$expected" -ne 0 ]; then
+    if [ "$(wc -l <err.txt)" -ne 1 ] || [ -s out.txt ]; then
+      echo "FAIL $name: wanted one line on stderr and nothing on stdout"; cat err.txt out.txt
+      failed=$((failed + 1)); return
+    fi
+  fi
+  passed=$((passed + 1))
+}
+expect() {  # expect NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then passed=$((passed + 1)); else echo "FAIL $name"; failed=$((failed + 1)); fi
+}
+
+# --help on every command, on stdout, exit 0.
+check sim-help 0 "$sim" --help
+expect sim-help-text grep -q -- --inertial-number out.txt
+check analyze-help 0 "$analyze" --help
+for sub in info pack cat export; do
+  check "analyze-$sub-help" 0 "$analyze" "$sub" --help
+  expect "analyze-$sub-help-text" grep -q usage out.txt
+done
+
+# Bad parameters: one line, exit 2 (usage) or 1 (bad input).
+check zero-grains 2 "$sim" -N 0 -o x.h5
+check nan-inertial 2 "$sim" -I nan -o x.h5
+check negative-inertial 2 "$sim" -I -0.1 -o x.h5
+check negative-cohesion 2 "$sim" --cohesion-number -1 -o x.h5
+check unstable-step 2 "$sim" --time-step 0.9 -N 100 -o x.h5
+check unknown-option 2 "$sim" --frobnicate -o x.h5
+check missing-output 2 "$sim" -N 100
+check unreadable-init 1 "$sim" -N 100 --init /nonexistent.h5 -o x.h5
+check resume-without-checkpoint 1 "$sim" --resume -o nothing.h5
+check unknown-command 2 "$analyze" frobnicate
+: >empty.h5
+check empty-file 1 "$analyze" info empty.h5
+check missing-file 1 "$analyze" info /nonexistent.gs
+expect no-partial-output test ! -e x.h5
+
+# A short run streamed through a pipe and packed; data on stdout only.
+"$sim" -N 200 --strain 0.2 --frame-every 0.1 -q -o - 2>sim.err | "$analyze" pack - -o piped.h5
+expect pipe-pack test -s piped.h5
+expect pipe-quiet test ! -s sim.err
+check info-archive 0 "$analyze" info piped.h5 --json
+expect info-frames grep -q '"frames": 3' out.txt
+check cat-range 0 "$analyze" cat piped.h5 --frames 1:2 -o one.gs
+check info-stream 0 "$analyze" info one.gs
+expect cat-one-frame grep -q '^frames  *1$' out.txt
+check export-lammps 0 "$analyze" export piped.h5 -o dump.lammps --contacts dump.local
+expect export-header grep -q 'ITEM: BOX BOUNDS xy xz yz pp pp pp' dump.lammps
+expect export-local grep -q 'ITEM: ENTRIES index id1 id2 fn ft overlap' dump.local
+check export-xyz 0 "$analyze" export piped.h5 --format xyz -o run.xyz
+expect export-xyz-lattice grep -q 'Lattice=' run.xyz
+
+# A truncated stream: every complete frame is kept and the damage is reported.
+"$sim" -N 200 --strain 0.2 --frame-every 0.05 -q -o full.gs
+size=$(stat -c %s full.gs)
+head -c $((size - 100)) full.gs >cut.gs
+"$analyze" info cut.gs >cut.txt 2>cut.err
+expect truncated-exit test $? -eq 0
+expect truncated-reported grep -q 'truncated\|without an end' cut.err
+"$analyze" info full.gs >full.txt
+expect truncated-frames test "$(grep '^frames' cut.txt)" = "$(grep '^frames' full.txt)"
+
+# Divergence: stops naming the step, exit 1, keeps the frames written before it.
+"$sim" -N 300 --strain 8 --time-step 0.41 --pressure-damping 10 -q -o diverged.h5 2>div.err
+expect divergence-exit test $? -eq 1
+expect divergence-names-step grep -q 'diverged at step' div.err
+"$analyze" info diverged.h5 >div.txt 2>&1
+expect divergence-keeps-frames grep -q '^frames  *[1-9]' div.txt
+
+# kill -9 at a random moment, then --resume: the same bytes as an uninterrupted run.
+mkdir -p ref killed
+args=(-N 400 --strain 3 --checkpoint-every 0.1 --frame-every 0.25 --threads 2 -q -o run.h5)
+(cd ref && "$sim" "${args[@]}")
+expect reference-run test -s ref/run.h5
+for attempt in 1 2; do
+  rm -f killed/run.h5*
+  (cd killed && exec "$sim" "${args[@]}") &
+  pid=$!
+  sleep "$(awk -v s=$RANDOM 'BEGIN { printf "%.2f", 0.5 + (s % 200) / 100 }')"
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  if [ ! -e killed/run.h5 ]; then
+    (cd killed && "$sim" "${args[@]}" --resume)
+  fi
+  expect "resume-bitwise-$attempt" cmp -s ref/run.h5 killed/run.h5
+  expect "resume-cleans-up-$attempt" test ! -e killed/run.h5.checkpoint
+done
+
+echo "cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]

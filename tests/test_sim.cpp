@@ -1,0 +1,285 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <omp.h>
+
+#include <random>
+#include <set>
+
+#include "error.hpp"
+#include "simulation.hpp"
+
+using namespace gs;
+using namespace gs::sim;
+
+namespace {
+
+/// A frame of grains (diameters in [0.8, 1.2], unit density scaled so the mean mass is 1)
+/// deposited without contact at solid fraction nu in the given box.
+Frame deposit(std::size_t n, Box box, double nu, unsigned seed, double rate = 0.0) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Frame f;
+  f.box = box;
+  const double scale = std::sqrt(nu * box.area() / (n * std::numbers::pi * 0.2533));
+  while (f.size() < n) {
+    const double r = scale * (0.4 + 0.2 * u(rng));
+    const Vec2 x{u(rng) * box.length(), u(rng) * box.height()};
+    bool free = true;
+    for (std::size_t k = 0; k < f.size() && free; ++k)
+      free = norm(box.minimum_image(f.position[k] - x)) > r + f.radius[k];
+    if (!free) continue;
+    f.position.push_back(x);
+    f.radius.push_back(r);
+    f.mass.push_back(std::numbers::pi * r * r / (std::numbers::pi * 0.2533));
+    f.velocity.push_back({rate * (x.y - 0.5 * box.height()), 0.0});
+    f.angular_velocity.push_back(0.0);
+    f.id.push_back(static_cast<std::int64_t>(f.size()));
+  }
+  return f;
+}
+
+SimParameters quiet_parameters() {
+  SimParameters p;
+  p.inertial_number = 1e-12;  // no shear: the Lees–Edwards offset stays 0
+  return p;
+}
+
+/// Two grains of diameter 1 approaching head on along x with relative speed `speed`.
+Frame pair_frame(double gap, double speed) {
+  Frame f;
+  f.box = Box(20.0, 20.0, 0.0);
+  f.position = {{9.5 - 0.5 * gap, 10.0}, {10.5 + 0.5 * gap, 10.0}};
+  f.velocity = {{0.5 * speed, 0.0}, {-0.5 * speed, 0.0}};
+  f.angular_velocity = {0.0, 0.0};
+  f.radius = {0.5, 0.5};
+  f.mass = {1.0, 1.0};
+  f.id = {0, 1};
+  return f;
+}
+
+double translational_energy(const Simulation& s) {
+  double e = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) e += 0.5 * s.masses()[k] * norm2(s.velocities()[k]);
+  return e;
+}
+
+double elastic_energy(const Simulation& s) {
+  double e = 0.0;
+  const auto c = s.frame().contacts;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    e += 0.5 * s.parameters().stiffness * c.overlap[k] * c.overlap[k];
+  return e;
+}
+
+}  // namespace
+
+TEST(ContactScales, DampingMatchesThePapersValueForTheMeanPair) {
+  SimParameters p;
+  const auto c = contact_scales(p, 0.5);  // mean pair: m_ij = m / 2
+  // ζ = −ln 0.1 / sqrt(π² + ln² 0.1) = 0.59116; g_n = 2 ζ sqrt(m_ij k_n) = 83.6 for the mean
+  // pair, the paper's "g_n = 10², corresponding to e = 0.1" to its one significant figure.
+  const double g = 2.0 * c.damping_ratio * std::sqrt(0.5 * p.stiffness);
+  EXPECT_NEAR(c.damping_ratio, 0.59116, 1e-5);
+  EXPECT_NEAR(g, 83.60, 0.01);
+}
+
+TEST(Simulation, BinaryCollisionRestitutionIsPointOne) {
+  auto p = quiet_parameters();
+  p.friction = 0.0;
+  for (double speed : {0.05, 1.0}) {
+    Simulation s(p, pair_frame(0.01, speed));
+    s.fix_height();
+    for (int k = 0; k < 200000; ++k) {
+      s.step();
+      if (s.positions()[1].x - s.positions()[0].x > 1.02) break;
+    }
+    const double after = s.velocities()[1].x - s.velocities()[0].x;
+    EXPECT_NEAR(after / speed, 0.1, 0.001) << "speed " << speed;
+  }
+}
+
+TEST(Simulation, UnequalPairsAlsoRestituteAtPointOne) {
+  auto p = quiet_parameters();
+  p.friction = 0.0;
+  auto f = pair_frame(0.01, 0.5);
+  f.radius = {0.4, 0.6};
+  f.mass = {0.64, 1.44};
+  f.position = {{9.6, 10.0}, {10.61, 10.0}};
+  Simulation s(p, f);
+  s.fix_height();
+  const double before = s.velocities()[0].x - s.velocities()[1].x;
+  for (int k = 0; k < 200000 && s.positions()[1].x - s.positions()[0].x < 1.02; ++k) s.step();
+  EXPECT_NEAR((s.velocities()[1].x - s.velocities()[0].x) / before, 0.1, 0.001);
+}
+
+TEST(Simulation, UndampedFrictionlessEnergyErrorIsSecondOrder) {
+  auto p = quiet_parameters();
+  p.restitution = 1.0;
+  p.friction = 0.0;
+  p.stiffness_ratio = 0.0;
+  Frame start = deposit(60, Box(12.0, 12.0, 0.0), 0.5, 4);
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (auto& v : start.velocity) v = {g(rng), g(rng)};
+  double errors[2];
+  int index = 0;
+  for (double fraction : {0.04, 0.02}) {
+    p.time_step = fraction;
+    Simulation s(p, start);
+    s.fix_height();
+    const double e0 = translational_energy(s) + elastic_energy(s);
+    double worst = 0.0;
+    const double duration = 3.0;
+    const auto steps = static_cast<int>(duration / s.scales().dt);
+    for (int k = 0; k < steps; ++k) {
+      s.step();
+      worst = std::max(worst, std::abs(translational_energy(s) + elastic_energy(s) - e0) / e0);
+    }
+    errors[index++] = worst;
+  }
+  EXPECT_LT(errors[0], 0.05);
+  // Halving dt divides a second-order error by about 4.
+  EXPECT_GT(errors[0] / errors[1], 2.8) << errors[0] << " " << errors[1];
+  EXPECT_LT(errors[0] / errors[1], 6.0) << errors[0] << " " << errors[1];
+}
+
+TEST(Simulation, ForcesObeyNewtonsThirdLaw) {
+  SimParameters p;
+  p.grains = 300;
+  p.cohesion_number = 1.0;
+  Simulation s(p);
+  for (int k = 0; k < 30000; ++k) s.step();  // compacted and sheared: many contacts
+  ASSERT_GT(s.frame().contacts.size(), 200u);
+  Vec2 total{};
+  double scale = 0.0;
+  for (const Vec2& f : s.forces()) {
+    total += f;
+    scale += norm(f);
+  }
+  EXPECT_LT(norm(total), 1e-12 * scale);
+}
+
+TEST(Simulation, CellListMatchesBruteForceInAShearedCell) {
+  for (double delta : {0.0, 3.1, -7.49, 7.4999}) {
+    for (double height : {15.0, 22.0}) {
+      auto p = quiet_parameters();
+      p.inertial_number = 0.1;
+      Simulation s(p, deposit(250, Box(15.0, height, delta), 0.45, 7));
+      EXPECT_EQ(s.neighbour_pairs(), s.brute_force_pairs()) << "delta " << delta << " H " << height;
+    }
+  }
+}
+
+TEST(Simulation, VerletListKeepsEveryContactWhileShearing) {
+  SimParameters p;
+  p.grains = 400;
+  Simulation s(p);
+  for (int k = 0; k < 20000; ++k) {
+    s.step();
+    if (k % 2000 != 0) continue;
+    // Every pair closer than contact must be in the list, whatever δ and H are now.
+    const auto listed = s.neighbour_pairs();
+    const std::set<std::pair<std::uint32_t, std::uint32_t>> in_list(listed.begin(), listed.end());
+    for (std::uint32_t i = 0; i < s.size(); ++i)
+      for (std::uint32_t j = i + 1; j < s.size(); ++j)
+        if (norm(s.box().minimum_image(s.positions()[j] - s.positions()[i])) <
+            s.radii()[i] + s.radii()[j])
+          ASSERT_TRUE(in_list.count({i, j})) << i << " " << j << " at step " << k;
+  }
+  EXPECT_GT(s.rebuild_count(), 2u);
+}
+
+TEST(Simulation, ContactFreeGasStaysOnTheAffineProfileAcrossTheBoundary) {
+  // Rows 1.5 apart with a common vertical drift never touch. Without drift every grain stays
+  // exactly on v_x = γ̇ (y − H/2) while δ winds round the cell; with drift u the velocity
+  // relative to the profile, δv_x = −γ̇ u t, is continuous through every Lees–Edwards
+  // crossing (the jump −γ̇H compensates the profile's jump exactly).
+  const double rate = 0.2;
+  for (double drift : {0.0, 0.7}) {
+    SimParameters p;
+    p.inertial_number = rate;
+    Frame f;
+    f.box = Box(30.0, 30.0, 0.0);
+    for (int k = 0; k < 20; ++k) {
+      const double y = 0.75 + 1.5 * k;
+      f.position.push_back({1.3 * k, y});
+      f.velocity.push_back({rate * (y - 15.0), drift});
+      f.angular_velocity.push_back(0.0);
+      f.radius.push_back(0.5);
+      f.mass.push_back(1.0);
+      f.id.push_back(k);
+    }
+    Simulation s(p, f);
+    s.fix_height();
+    const auto steps = static_cast<int>(50.0 / s.scales().dt);  // δ winds round 10 times
+    int crossings = 0;
+    double last_y = s.positions()[0].y;
+    for (int k = 0; k < steps; ++k) {
+      s.step();
+      if (s.positions()[0].y < last_y - 1.0) ++crossings;
+      last_y = s.positions()[0].y;
+    }
+    EXPECT_EQ(s.frame().contacts.size(), 0u);
+    if (drift > 0) EXPECT_GE(crossings, 1);
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const double relative = s.velocities()[k].x - rate * (s.positions()[k].y - 15.0);
+      EXPECT_NEAR(relative, -rate * drift * s.time(), 1e-9) << "grain " << k << " drift " << drift;
+      EXPECT_DOUBLE_EQ(s.velocities()[k].y, drift);
+    }
+  }
+}
+
+TEST(Simulation, CohesivePairSettlesAtTheEquilibriumOverlap) {
+  auto p = quiet_parameters();
+  p.cohesion_number = 1.0;
+  Simulation s(p, pair_frame(-0.001, 0.0));  // slightly overlapping, at rest
+  s.fix_height();
+  for (int k = 0; k < 40000; ++k) s.step();
+  const double gamma = std::sqrt(2.0 * p.stiffness * p.cohesion_number);
+  const double traction = gamma * gamma * 1.0 / (2.0 * p.stiffness);  // F_c, d_ij = 1
+  const auto c = s.frame().contacts;
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c.overlap[0], 4.0 * traction / p.stiffness, 1e-6 * 4.0 * traction / p.stiffness);
+  EXPECT_NEAR(c.normal_force[0], 0.0, 1e-9);
+}
+
+TEST(Simulation, RejectsATimeStepAboveTheStabilityBound) {
+  SimParameters p;
+  p.grains = 100;
+  p.time_step = 0.7;
+  EXPECT_THROW(Simulation{p}, UsageError);
+}
+
+TEST(Simulation, ResultsDoNotDependOnTheThreadCount) {
+  SimParameters p;
+  p.grains = 300;
+  std::vector<Frame> frames;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation s(p);
+    for (int k = 0; k < 3000; ++k) s.step();
+    frames.push_back(s.frame());
+  }
+  EXPECT_EQ(frames[0], frames[1]);
+}
+
+TEST(Simulation, CheckpointResumesBitForBit) {
+  SimParameters p;
+  p.grains = 200;
+  p.cohesion_number = 0.5;
+  Simulation a(p);
+  for (int k = 0; k < 2000; ++k) a.step();
+  const std::string path = ::testing::TempDir() + "/gs-test.checkpoint";
+  a.save_checkpoint(path, {42});
+  std::vector<std::int64_t> extra;
+  Simulation b = Simulation::load_checkpoint(path, extra);
+  EXPECT_EQ(extra, std::vector<std::int64_t>{42});
+  for (int k = 0; k < 3000; ++k) {
+    a.step();
+    b.step();
+  }
+  EXPECT_EQ(a.frame(), b.frame());
+  EXPECT_EQ(a.observe(), b.observe());
+}
