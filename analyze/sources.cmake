@@ -1,8 +1,9 @@
 add_library(gs_analysis STATIC
   analyze/io_commands.cpp
+  analyze/tessellation.cpp
 )
 target_include_directories(gs_analysis PUBLIC analyze)
-target_link_libraries(gs_analysis PUBLIC gs_lib)
+target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3)
 
 add_executable(gs_analyze analyze/main.cpp)
 target_link_libraries(gs_analyze PRIVATE gs_analysis)

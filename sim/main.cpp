@@ -176,7 +176,7 @@ void write_summary(const std::string& path, const std::string& journal, std::int
   for (std::size_t k = samples.size() / 2; k < samples.size(); ++k, ++count) {
     syy += samples[k].pressure;
     nu += samples[k].solid_fraction;
-    mu += samples[k].stress[1] / samples[k].pressure;
+    mu += -samples[k].stress[1] / samples[k].pressure;  // S = −σ_xy (docs/notation.md)
   }
   if (count) { syy /= double(count); nu /= double(count); mu /= double(count); }
   std::ofstream out(path);

@@ -20,3 +20,6 @@ gs_test(test_sim unit test_sim.cpp)
 add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 300)
+
+set(GS_TEST_LIBS gs_analysis)
+gs_test(test_tessellation unit test_tessellation.cpp)

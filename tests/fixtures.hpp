@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -52,6 +53,31 @@ inline Observables sample(std::int64_t step) {
   o.coordination = 3.1;
   o.kinetic_energy = 0.7;
   return o;
+}
+
+/// A frame of grains (diameters in [0.8, 1.2], unit density scaled so the mean mass is 1)
+/// deposited without contact at solid fraction nu in the given box.
+inline Frame deposit(std::size_t n, Box box, double nu, unsigned seed, double rate = 0.0) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Frame f;
+  f.box = box;
+  const double scale = std::sqrt(nu * box.area() / (n * std::numbers::pi * 0.2533));
+  while (f.size() < n) {
+    const double r = scale * (0.4 + 0.2 * u(rng));
+    const Vec2 x{u(rng) * box.length(), u(rng) * box.height()};
+    bool free = true;
+    for (std::size_t k = 0; k < f.size() && free; ++k)
+      free = norm(box.minimum_image(f.position[k] - x)) > r + f.radius[k];
+    if (!free) continue;
+    f.position.push_back(x);
+    f.radius.push_back(r);
+    f.mass.push_back(std::numbers::pi * r * r / (std::numbers::pi * 0.2533));
+    f.velocity.push_back({rate * (x.y - 0.5 * box.height()), 0.0});
+    f.angular_velocity.push_back(0.0);
+    f.id.push_back(static_cast<std::int64_t>(f.size()));
+  }
+  return f;
 }
 
 /// A fresh temporary directory, removed with the object.

@@ -8,37 +8,13 @@
 #include <set>
 
 #include "error.hpp"
+#include "fixtures.hpp"
 #include "simulation.hpp"
 
 using namespace gs;
 using namespace gs::sim;
 
 namespace {
-
-/// A frame of grains (diameters in [0.8, 1.2], unit density scaled so the mean mass is 1)
-/// deposited without contact at solid fraction nu in the given box.
-Frame deposit(std::size_t n, Box box, double nu, unsigned seed, double rate = 0.0) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Frame f;
-  f.box = box;
-  const double scale = std::sqrt(nu * box.area() / (n * std::numbers::pi * 0.2533));
-  while (f.size() < n) {
-    const double r = scale * (0.4 + 0.2 * u(rng));
-    const Vec2 x{u(rng) * box.length(), u(rng) * box.height()};
-    bool free = true;
-    for (std::size_t k = 0; k < f.size() && free; ++k)
-      free = norm(box.minimum_image(f.position[k] - x)) > r + f.radius[k];
-    if (!free) continue;
-    f.position.push_back(x);
-    f.radius.push_back(r);
-    f.mass.push_back(std::numbers::pi * r * r / (std::numbers::pi * 0.2533));
-    f.velocity.push_back({rate * (x.y - 0.5 * box.height()), 0.0});
-    f.angular_velocity.push_back(0.0);
-    f.id.push_back(static_cast<std::int64_t>(f.size()));
-  }
-  return f;
-}
 
 SimParameters quiet_parameters() {
   SimParameters p;
@@ -119,7 +95,7 @@ TEST(Simulation, UndampedFrictionlessEnergyErrorIsSecondOrder) {
   p.restitution = 1.0;
   p.friction = 0.0;
   p.stiffness_ratio = 0.0;
-  Frame start = deposit(60, Box(12.0, 12.0, 0.0), 0.5, 4);
+  Frame start = test::deposit(60, Box(12.0, 12.0, 0.0), 0.5, 4);
   std::mt19937_64 rng(2);
   std::normal_distribution<double> g(0.0, 1.0);
   for (auto& v : start.velocity) v = {g(rng), g(rng)};
@@ -166,7 +142,7 @@ TEST(Simulation, CellListMatchesBruteForceInAShearedCell) {
     for (double height : {15.0, 22.0}) {
       auto p = quiet_parameters();
       p.inertial_number = 0.1;
-      Simulation s(p, deposit(250, Box(15.0, height, delta), 0.45, 7));
+      Simulation s(p, test::deposit(250, Box(15.0, height, delta), 0.45, 7));
       EXPECT_EQ(s.neighbour_pairs(), s.brute_force_pairs()) << "delta " << delta << " H " << height;
     }
   }

@@ -1,0 +1,166 @@
+#include "tessellation.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_2.h>
+#include <CGAL/Regular_triangulation_vertex_base_2.h>
+#include <CGAL/Triangulation_data_structure_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "error.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, Kernel,
+                                                               CGAL::Regular_triangulation_vertex_base_2<Kernel>>;
+using FaceBase = CGAL::Regular_triangulation_face_base_2<Kernel>;
+using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Regular = CGAL::Regular_triangulation_2<Kernel, Tds>;
+using Point = Kernel::Point_2;
+using Weighted = Kernel::Weighted_point_2;
+
+constexpr std::uint32_t image_flag = 0x80000000u;
+
+double polygon_area(const std::vector<Vec2>& p) {
+  double twice = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) twice += cross(p[k], p[(k + 1) % p.size()]);
+  return 0.5 * twice;
+}
+
+}  // namespace
+
+struct RadicalTessellation::Impl {
+  Regular triangulation;
+};
+
+RadicalTessellation::RadicalTessellation(double margin) : m_impl(std::make_unique<Impl>()), m_margin(margin) {
+  if (!(margin > 0)) throw UsageError("tessellation margin must be > 0; got " + show(margin));
+}
+RadicalTessellation::~RadicalTessellation() = default;
+RadicalTessellation::RadicalTessellation(RadicalTessellation&&) noexcept = default;
+RadicalTessellation& RadicalTessellation::operator=(RadicalTessellation&&) noexcept = default;
+
+void RadicalTessellation::compute(const Frame& frame) {
+  frame.validate();
+  const Box& box = frame.box;
+  const double length = box.length(), height = box.height(), m = m_margin;
+  const std::size_t n = frame.size();
+  std::vector<std::pair<Weighted, std::uint32_t>> points;
+  points.reserve(n + n / 2);
+  double max_radius = 0.0;
+  for (std::size_t k = 0; k < n; ++k) max_radius = std::max(max_radius, frame.radius[k]);
+  m_images = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 r = frame.position[k];
+    const double w = frame.radius[k] * frame.radius[k];
+    points.emplace_back(Weighted(Point(r.x, r.y), w), static_cast<std::uint32_t>(k));
+    // Images of the rows above and below (shifted by ±δ) and of the columns beside.
+    for (int row = -1; row <= 1; ++row)
+      for (int col = -2; col <= 2; ++col) {
+        if (row == 0 && col == 0) continue;
+        const Vec2 image{r.x + col * length + row * box.offset(), r.y + row * height};
+        if (image.x < -m || image.x > length + m || image.y < -m || image.y > height + m) continue;
+        points.emplace_back(Weighted(Point(image.x, image.y), w),
+                            static_cast<std::uint32_t>(k) | image_flag);
+        ++m_images;
+      }
+  }
+  Regular& rt = m_impl->triangulation;
+  rt.clear();
+  rt.insert(points.begin(), points.end());
+
+  m_areas.assign(n, 0.0);
+  m_solid_fractions.assign(n, 0.0);
+  std::vector<bool> seen(n, false);
+  std::vector<Vec2> polygon;
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
+    if (v->info() & image_flag) continue;
+    const std::uint32_t k = v->info();
+    seen[k] = true;
+    polygon.clear();
+    auto face = rt.incident_faces(v), done = face;
+    do {
+      if (rt.is_infinite(face))
+        throw InputError("tessellation margin " + show(m) + " too small: grain " + std::to_string(k) +
+                         " touches the hull of the inserted points");
+      const Point c = rt.dual(face);
+      const Vec2 centre{c.x(), c.y()};
+      // Power radius of the face's orthogonal circle, from the vertex v.
+      const Vec2 p{v->point().point().x(), v->point().point().y()};
+      const double reach = std::sqrt(std::max(0.0, norm2(centre - p) - v->point().weight()) +
+                                     max_radius * max_radius);
+      if (centre.x - reach < -m || centre.x + reach > length + m || centre.y - reach < -m ||
+          centre.y + reach > height + m)
+        throw InputError("tessellation margin " + show(m) + " too small to verify the cell of grain " +
+                         std::to_string(k) + " (needs about " +
+                         show(std::max({-(centre.x - reach), centre.x + reach - length,
+                                        -(centre.y - reach), centre.y + reach - height})) +
+                         "); raise --margin");
+      polygon.push_back(centre);
+    } while (++face != done);
+    m_areas[k] = polygon_area(polygon);
+  }
+  m_hidden = 0;
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!seen[k]) {
+      ++m_hidden;
+      continue;
+    }
+    total += m_areas[k];
+    m_solid_fractions[k] = std::numbers::pi * frame.radius[k] * frame.radius[k] / m_areas[k];
+  }
+  m_area_error = std::abs(total - box.area()) / box.area();
+  if (!(m_area_error < 1e-10))
+    throw InputError("frame at step " + std::to_string(frame.step) + ": power-cell areas sum to " +
+                     show(total) + ", not L H = " + show(box.area()));
+}
+
+std::size_t RadicalTessellation::locate(Vec2 r) const {
+  const auto v = m_impl->triangulation.nearest_power_vertex(Point(r.x, r.y));
+  return v->info() & ~image_flag;
+}
+
+std::vector<double> brute_force_power_areas(const Frame& frame) {
+  const Box& box = frame.box;
+  const std::size_t n = frame.size();
+  std::vector<double> areas(n, 0.0);
+  const Vec2 a{box.length(), 0.0}, b{box.offset(), box.height()};
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 pi = frame.position[i];
+    const double wi = frame.radius[i] * frame.radius[i];
+    // Start from a square certainly containing the cell, then clip by every half-plane
+    // |x − p_i|² − w_i ≤ |x − q|² − w_q over the images q of all other grains (and of i itself).
+    const double big = 2.0 * (box.length() + box.height());
+    std::vector<Vec2> poly{{pi.x - big, pi.y - big}, {pi.x + big, pi.y - big},
+                           {pi.x + big, pi.y + big}, {pi.x - big, pi.y + big}};
+    for (std::size_t j = 0; j < n && !poly.empty(); ++j)
+      for (int u = -2; u <= 2; ++u)
+        for (int v = -2; v <= 2; ++v) {
+          if (j == i && u == 0 && v == 0) continue;
+          const Vec2 q = frame.position[j] + double(u) * a + double(v) * b;
+          const double wq = frame.radius[j] * frame.radius[j];
+          // Half-plane: 2 x·(q − p_i) ≤ |q|² − |p_i|² − w_q + w_i.
+          const Vec2 normal = 2.0 * (q - pi);
+          const double bound = norm2(q) - norm2(pi) - wq + wi;
+          std::vector<Vec2> clipped;
+          for (std::size_t k = 0; k < poly.size(); ++k) {
+            const Vec2 s = poly[k], e = poly[(k + 1) % poly.size()];
+            const double fs = dot(normal, s) - bound, fe = dot(normal, e) - bound;
+            if (fs <= 0) clipped.push_back(s);
+            if ((fs < 0) != (fe < 0) && fs != fe) clipped.push_back(s + (fs / (fs - fe)) * (e - s));
+          }
+          poly = std::move(clipped);
+          if (poly.size() < 3) poly.clear();
+        }
+    areas[i] = poly.empty() ? 0.0 : polygon_area(poly);
+  }
+  return areas;
+}
+
+}  // namespace gs::analyze

@@ -1,0 +1,58 @@
+// Radical (Laguerre, power) tessellation of a Lees–Edwards frame with CGAL's
+// Regular_triangulation_2 (Epick, weights r²), periodic through image copies within a margin.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "frame.hpp"
+
+namespace gs::analyze {
+
+/// Tessellates one frame. CGAL 5.5 has no periodic 2D regular triangulation, so grains whose
+/// images (x + n a + m b) fall within `margin` of the primary cell are inserted as copies.
+///
+/// Verification: each power-cell vertex c of a primary grain is the orthocentre of a face with
+/// power radius ρ; a missing point could change it only if it lay within sqrt(ρ² + r_max²) of c.
+/// compute() throws InputError if that disk leaves the covered region (primary cell grown by
+/// the margin), so a too-small margin is an error, never a wrong area.
+///
+/// A grain whose power cell is empty (hidden by strongly overlapping neighbours) has area 0
+/// and solid fraction 0, and is counted in hidden_count().
+class RadicalTessellation {
+ public:
+  /// Throws UsageError unless margin > 0.
+  explicit RadicalTessellation(double margin = 3.0);
+  ~RadicalTessellation();
+  RadicalTessellation(RadicalTessellation&&) noexcept;
+  RadicalTessellation& operator=(RadicalTessellation&&) noexcept;
+
+  /// Throws InputError if the margin cannot be verified or the areas do not sum to L H
+  /// within 1e-10 relative.
+  void compute(const Frame& frame);
+
+  const std::vector<double>& areas() const { return m_areas; }
+  /// ν_i = π r_i² / A_i (0 for hidden grains).
+  const std::vector<double>& solid_fractions() const { return m_solid_fractions; }
+  std::size_t hidden_count() const { return m_hidden; }
+  std::size_t image_count() const { return m_images; }
+  /// Relative error of Σ A_i against L H.
+  double area_error() const { return m_area_error; }
+  /// Index of the grain whose power cell contains r (r in the primary cell).
+  std::size_t locate(Vec2 r) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+  double m_margin;
+  std::vector<double> m_areas, m_solid_fractions;
+  std::size_t m_hidden = 0, m_images = 0;
+  double m_area_error = 0.0;
+};
+
+/// Power-cell areas by brute force: clips a large square around each grain by the half-planes of
+/// other grain's nearby images. O(N²); the accuracy reference for the tests.
+std::vector<double> brute_force_power_areas(const Frame& frame);
+
+}  // namespace gs::analyze
