@@ -20,6 +20,11 @@ constexpr Command commands[] = {
     {"pack", gs::analyze::pack, "pack a stream into an HDF5/H5MD archive"},
     {"cat", gs::analyze::cat, "write frames of an archive or stream as a stream"},
     {"export", gs::analyze::export_frames, "export frames as a LAMMPS dump or extended XYZ"},
+    {"rheology", gs::analyze::rheology, "steady-state averages of nu, sigma, mu*, z with error bars"},
+    {"laws", gs::analyze::laws, "fit the dilatancy and friction laws per eta across runs"},
+    {"tessellate", gs::analyze::tessellate, "radical tessellation: cell areas and local nu_i"},
+    {"correlate", gs::analyze::correlate, "autocorrelation F(R) of the nu field and L_c"},
+    {"persistence", gs::analyze::persistence, "contact persistence P(D) and D_p"},
 };
 
 void usage(std::ostream& out) {

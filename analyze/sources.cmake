@@ -1,9 +1,13 @@
 add_library(gs_analysis STATIC
   analyze/io_commands.cpp
   analyze/tessellation.cpp
+  analyze/statistics.cpp
+  analyze/persistence.cpp
+  analyze/correlation.cpp
+  analyze/analysis_commands.cpp
 )
 target_include_directories(gs_analysis PUBLIC analyze)
-target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3)
+target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX)
 
 add_executable(gs_analyze analyze/main.cpp)
 target_link_libraries(gs_analyze PRIVATE gs_analysis)

@@ -139,7 +139,7 @@ void ArchiveWriter::create_series(Series series) {
     const bool wanted = series == Series::observable
                             ? d.series == Series::observable
                             : d.series == Series::frame || d.series == Series::contact;
-    if (!wanted) continue;
+    if (!wanted || (d.optional && !m_has_field)) continue;
     const std::string path(d.path);
     auto dims = resolve_shape(d.shape, 0, m_radius.size(), 0, 0);
     dims[0] = 0;
@@ -170,7 +170,7 @@ void ArchiveWriter::create_series(Series series) {
   // H5MD: every element of a series shares the clock's step and time through hard links.
   const std::string clock(series == Series::frame ? schema::frame_clock : schema::observable_clock);
   for (const auto& d : schema::datasets) {
-    if (d.series != series || !d.path.ends_with("/value")) continue;
+    if (d.series != series || !d.path.ends_with("/value") || (d.optional && !m_has_field)) continue;
     const std::string group = parent(d.path);
     if (group == clock) continue;
     for (const char* leaf : {"/step", "/time"})
@@ -209,6 +209,7 @@ void ArchiveWriter::write(const Frame& frame) {
     m_radius = frame.radius;
     m_mass = frame.mass;
     m_id = frame.id;
+    m_has_field = !frame.local_solid_fraction.empty();
     create_series(Series::frame);
     for (const auto& d : schema::datasets) {
       if (d.series != Series::fixed) continue;
@@ -235,6 +236,9 @@ void ArchiveWriter::write(const Frame& frame) {
     const std::int64_t zero = 0;
     append("/contacts/offset", &zero, 1);
     m_has_frames = true;
+  } else if (m_has_field != !frame.local_solid_fraction.empty()) {
+    throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
+                     (m_has_field ? " lacks" : " adds") + " the local solid fraction of the first frame");
   } else if (frame.radius != m_radius || frame.mass != m_mass || frame.id != m_id) {
     throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
                      " changes grain radii, masses or ids, which the archive stores once");
@@ -249,6 +253,8 @@ void ArchiveWriter::write(const Frame& frame) {
   append("/particles/disks/box/edges/value", edges, 1);
   append("/particles/disks/box/lees_edwards_offset/value", &offset, 1);
   append("/particles/disks/box/strain/value", &frame.strain, 1);
+  if (m_has_field)
+    append("/particles/disks/local_solid_fraction/value", frame.local_solid_fraction.data(), 1);
   const ContactList& c = frame.contacts;
   std::vector<std::uint32_t> pairs(2 * c.size());
   for (std::size_t k = 0; k < c.size(); ++k) {
@@ -339,6 +345,7 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     const bool present = d.series == Series::observable ? has_observables : has_frames;
     if (!present) continue;
     const std::string name(d.path);
+    if (d.optional && !h5::exists(f, name)) continue;
     if (!h5::exists(f, name)) throw InputError(path + ": missing dataset " + name);
     auto set = h5::open_dataset(f, name);
     const auto expected = resolve_shape(d.shape, frames, grains, samples, contacts);
@@ -353,6 +360,7 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
                        std::string(schema::type_name(d.type)));
   }
   m_grains = grains;
+  m_has_field = has_frames && h5::exists(f, "/particles/disks/local_solid_fraction/value");
   auto read_all = [&](std::string_view name, auto& vector, hsize_t rows) {
     vector.resize(rows * (name.ends_with("stress/value") ? 4 : 1));
     auto set = h5::open_dataset(f, std::string(name));
@@ -427,6 +435,10 @@ Frame ArchiveReader::read_frame(std::size_t index) const {
   read("/particles/disks/position/value", index, 1, frame.position.data());
   read("/particles/disks/velocity/value", index, 1, frame.velocity.data());
   read("/particles/disks/angular_velocity/value", index, 1, frame.angular_velocity.data());
+  if (m_has_field) {
+    frame.local_solid_fraction.resize(n);
+    read("/particles/disks/local_solid_fraction/value", index, 1, frame.local_solid_fraction.data());
+  }
   frame.radius = m_radius;
   frame.mass = m_mass;
   frame.id = m_id;

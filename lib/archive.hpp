@@ -51,6 +51,7 @@ class ArchiveWriter final : public TrajectoryWriter {
   std::int64_t m_contact_rows = 0;
   bool m_has_frames = false;
   bool m_has_observables = false;
+  bool m_has_field = false;
 };
 
 /// Reads an archive, checking the H5MD version and the shape of every dataset against the
@@ -81,6 +82,7 @@ class ArchiveReader final : public TrajectoryReader {
   std::vector<double> m_radius, m_mass;
   std::vector<std::int64_t> m_id;
   std::vector<Observables> m_observables;
+  bool m_has_field = false;
   std::size_t m_next_frame = 0;
   std::size_t m_next_observable = 0;
 };

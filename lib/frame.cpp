@@ -52,6 +52,11 @@ void Frame::validate() const {
   check_size(*this, radius.size(), "radius");
   check_size(*this, mass.size(), "mass");
   check_size(*this, id.size(), "id");
+  if (!local_solid_fraction.empty()) check_size(*this, local_solid_fraction.size(), "local_solid_fraction");
+  for (std::size_t k = 0; k < local_solid_fraction.size(); ++k)
+    if (!(local_solid_fraction[k] >= 0) || !std::isfinite(local_solid_fraction[k]))
+      throw InputError(where(*this, k) + ": local solid fraction must be finite and >= 0; got " +
+                       show(local_solid_fraction[k]));
   if (!std::isfinite(time) || !std::isfinite(strain))
     throw InputError("frame at step " + std::to_string(step) + ": non-finite time or strain");
   for (std::size_t k = 0; k < size(); ++k) {

@@ -44,6 +44,9 @@ struct Frame {
   std::vector<double> mass;
   std::vector<std::int64_t> id;
   ContactList contacts;
+  /// Optional per-grain local solid fraction ν_i from a radical tessellation (empty when the
+  /// frame has not been tessellated; otherwise N entries, 0 for hidden grains).
+  std::vector<double> local_solid_fraction;
 
   std::size_t size() const { return position.size(); }
   /// Throws InputError naming the first offending particle, field and value.

@@ -111,6 +111,9 @@ void encode(const Frame& f, std::vector<unsigned char>& buffer) {
   out.put_array(f.contacts.normal_force.data(), c);
   out.put_array(f.contacts.tangential_force.data(), c);
   out.put_array(f.contacts.overlap.data(), c);
+  const std::uint64_t fields = f.local_solid_fraction.size();
+  out.put(fields);
+  out.put_array(f.local_solid_fraction.data(), fields);
 }
 
 Frame decode_frame(const std::vector<unsigned char>& buffer) {
@@ -140,6 +143,9 @@ Frame decode_frame(const std::vector<unsigned char>& buffer) {
   in.get_vector(f.contacts.normal_force, c);
   in.get_vector(f.contacts.tangential_force, c);
   in.get_vector(f.contacts.overlap, c);
+  const auto fields = in.get<std::uint64_t>();
+  if (fields != 0 && fields != n) throw InputError("frame record has a local solid fraction of bad length");
+  in.get_vector(f.local_solid_fraction, fields);
   if (!in.finished()) throw InputError("frame record is longer than its fields");
   return f;
 }

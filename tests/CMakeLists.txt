@@ -23,3 +23,4 @@ set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 300)
 
 set(GS_TEST_LIBS gs_analysis)
 gs_test(test_tessellation unit test_tessellation.cpp)
+gs_test(test_analysis unit test_analysis.cpp)

@@ -1,0 +1,520 @@
+// gs-analyze rheology, laws, tessellate, correlate and persistence (SPEC §4).
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "correlation.hpp"
+#include "error.hpp"
+#include "options.hpp"
+#include "persistence.hpp"
+#include "statistics.hpp"
+#include "stream.hpp"
+#include "tessellation.hpp"
+#include "trajectory.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+/// Small JSON writer for flat summaries: keys in insertion order, numbers at full precision.
+class Json {
+ public:
+  Json& number(const std::string& key, double v) {
+    item(key) << (std::isfinite(v) ? format(v) : "null");
+    return *this;
+  }
+  Json& text(const std::string& key, const std::string& v) {
+    item(key) << '"' << escape(v) << '"';
+    return *this;
+  }
+  Json& boolean(const std::string& key, bool v) {
+    item(key) << (v ? "true" : "false");
+    return *this;
+  }
+  Json& array(const std::string& key, const std::vector<double>& v) {
+    auto& out = item(key);
+    out << '[';
+    for (std::size_t k = 0; k < v.size(); ++k) out << (k ? ", " : "") << format(v[k]);
+    out << ']';
+    return *this;
+  }
+  Json& raw(const std::string& key, const std::string& json) {
+    item(key) << json;
+    return *this;
+  }
+  std::string str() const { return "{" + m_body.str() + (m_first ? "}" : "\n}"); }
+
+ private:
+  static std::string format(double v) {
+    std::ostringstream s;
+    s << std::setprecision(10) << v;
+    return s.str();
+  }
+  static std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    return out;
+  }
+  std::ostream& item(const std::string& key) {
+    m_body << (m_first ? "\n  \"" : ",\n  \"") << key << "\": ";
+    m_first = false;
+    return m_body;
+  }
+  std::ostringstream m_body;
+  bool m_first = true;
+};
+
+std::string fit_json(const ExponentialFit& f) {
+  return Json()
+      .number("scale", f.holds ? f.scale : NAN)
+      .number("scale_error", f.holds ? f.scale_error : NAN)
+      .number("amplitude", f.amplitude)
+      .number("range_min", f.x_min)
+      .number("range_max", f.x_max)
+      .number("points", double(f.points))
+      .number("residual", f.residual)
+      .boolean("holds", f.holds)
+      .text("verdict", f.verdict)
+      .str();
+}
+
+void print_fit(std::ostream& out, const std::string& name, const ExponentialFit& f) {
+  out << std::setprecision(5);
+  if (f.holds)
+    out << name << " = " << f.scale << " ± " << f.scale_error << "  (range " << f.x_min << " .. "
+        << f.x_max << ", " << f.points << " points, RMS residual of ln " << f.residual << ")\n";
+  else
+    out << name << ": " << f.verdict << "\n";
+}
+
+double parameter(const Parameters& p, const std::string& key, double fallback) {
+  const auto it = p.find(key);
+  if (it == p.end()) return fallback;
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    return fallback;
+  }
+}
+
+// --- rheology --------------------------------------------------------------------------------
+
+struct Rheology {
+  std::string source;
+  double inertial_number = NAN, cohesion_number = NAN, measured_inertial_number = NAN;
+  double steady_strain = 0.0;
+  std::size_t samples = 0, steady_samples = 0;
+  Estimate solid_fraction, pressure, shear_stress, friction, coordination;
+  bool steady = false;
+  std::string verdict;
+};
+
+Rheology rheology_of(const std::string& path) {
+  auto reader = open_reader(path);
+  std::vector<Observables> o;
+  while (auto r = reader->next())
+    if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
+  if (!reader->problem().empty())
+    std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+  Rheology r;
+  r.source = reader->source();
+  if (o.size() < 16)
+    throw InputError(r.source + ": only " + std::to_string(o.size()) +
+                     " observable samples; rheology needs at least 16");
+  r.samples = o.size();
+  r.inertial_number = parameter(reader->parameters(), "inertial_number", NAN);
+  r.cohesion_number = parameter(reader->parameters(), "cohesion_number", NAN);
+  std::vector<double> nu, p;
+  for (const auto& s : o) {
+    nu.push_back(s.solid_fraction);
+    p.push_back(s.pressure);
+  }
+  // The steady state begins once both ν and σ_yy have stopped drifting.
+  const std::size_t start = std::max(steady_state_start(nu), steady_state_start(p));
+  r.steady_strain = o[start].strain;
+  std::vector<double> sn, sp, ss, sm, sz;
+  for (std::size_t k = start; k < o.size(); ++k) {
+    sn.push_back(o[k].solid_fraction);
+    sp.push_back(o[k].pressure);
+    ss.push_back(-o[k].stress[1]);  // S = −σ_xy (docs/notation.md)
+    sm.push_back(0.0);
+    sz.push_back(o[k].coordination);
+  }
+  r.steady_samples = sn.size();
+  r.solid_fraction = block_average(sn);
+  r.pressure = block_average(sp);
+  r.shear_stress = block_average(ss);
+  // μ* = ⟨S⟩/⟨P⟩, a ratio of means: the mean of S/P is biased where P fluctuates. Its error
+  // comes from blocking the linearised series S − μ* P (delta method).
+  const double mu = r.shear_stress.mean / r.pressure.mean;
+  for (std::size_t k = 0; k < sm.size(); ++k) sm[k] = (ss[k] - mu * sp[k]) / r.pressure.mean;
+  r.friction = block_average(sm);
+  r.friction.mean = mu;
+  r.coordination = block_average(sz);
+  // Measured I uses the mean pressure actually reached: I = γ̇ sqrt(m / ⟨σ_yy⟩).
+  r.measured_inertial_number = r.inertial_number / std::sqrt(r.pressure.mean);
+  const double span = o.back().strain - r.steady_strain;
+  if (r.steady_samples < 64 || span < 0.25 * (o.back().strain - o.front().strain)) {
+    r.verdict = "not steady: only " + std::to_string(r.steady_samples) + " samples over strain " +
+                show(span) + " after the transient; run longer";
+  } else if (std::abs(r.pressure.mean - 1.0) > 3.0 * r.pressure.error + 0.02) {
+    r.verdict = "pressure not controlled: <sigma_yy> = " + show(r.pressure.mean) + " ± " +
+                show(r.pressure.error);
+  } else {
+    r.steady = true;
+    r.verdict = "steady";
+  }
+  return r;
+}
+
+std::string rheology_json(const Rheology& r) {
+  auto est = [](const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error).str(); };
+  return Json()
+      .text("source", r.source)
+      .number("inertial_number", r.inertial_number)
+      .number("measured_inertial_number", r.measured_inertial_number)
+      .number("cohesion_number", r.cohesion_number)
+      .number("steady_from_strain", r.steady_strain)
+      .number("samples", double(r.samples))
+      .number("steady_samples", double(r.steady_samples))
+      .raw("solid_fraction", est(r.solid_fraction))
+      .raw("sigma_yy", est(r.pressure))
+      .raw("shear_stress", est(r.shear_stress))
+      .raw("effective_friction", est(r.friction))
+      .raw("coordination", est(r.coordination))
+      .boolean("steady", r.steady)
+      .text("verdict", r.verdict)
+      .str();
+}
+
+}  // namespace
+
+int rheology(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream")("json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze rheology RUN [--json]\n\nSteady-state averages with "
+                         "block-average error bars of nu, sigma_yy, S = -sigma_xy, mu* = S/P, z "
+                         "and the measured I.", options, positional, vm))
+    return exit_ok;
+  const Rheology r = rheology_of(input);
+  if (vm.count("json")) {
+    std::cout << rheology_json(r) << "\n";
+    return exit_ok;
+  }
+  std::cout << std::setprecision(6) << "source            " << r.source << "\n"
+            << "I (imposed)       " << r.inertial_number << "\n"
+            << "I (measured)      " << r.measured_inertial_number << "\n"
+            << "eta               " << r.cohesion_number << "\n"
+            << "steady from       strain " << r.steady_strain << " (" << r.steady_samples << " of "
+            << r.samples << " samples)\n";
+  auto row = [](const char* name, const Estimate& e) {
+    std::cout << std::left << std::setw(18) << name << e.mean << " ± " << e.error << "\n";
+  };
+  row("nu", r.solid_fraction);
+  row("sigma_yy", r.pressure);
+  row("S = -sigma_xy", r.shear_stress);
+  row("mu*", r.friction);
+  row("z", r.coordination);
+  std::cout << "verdict           " << r.verdict << "\n";
+  return exit_ok;
+}
+
+int laws(int argc, char** argv) {
+  po::options_description options("options");
+  std::vector<std::string> inputs;
+  double max_chi2 = 4.0;
+  options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs (archives or streams)")(
+      "json", "print JSON")("max-chi2", po::value(&max_chi2), "largest reduced chi^2 for a law to hold");
+  po::positional_options_description positional;
+  positional.add("input", -1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze laws RUN... [--json]\n\nFits nu = nu_max - a I and "
+                         "mu* = mu*_min + b I for each eta across runs (weighted by the error bars).",
+             options, positional, vm))
+    return exit_ok;
+  std::map<double, std::vector<Rheology>> by_eta;
+  for (const auto& in : inputs) {
+    Rheology r = rheology_of(in);
+    by_eta[r.cohesion_number].push_back(std::move(r));
+  }
+  std::ostringstream table;
+  std::vector<std::string> groups;
+  table << std::setprecision(5);
+  for (const auto& [eta, runs] : by_eta) {
+    std::vector<double> I, nu, nu_err, mu, mu_err;
+    std::string excluded;
+    for (const auto& r : runs) {
+      if (!r.steady) {
+        excluded += " " + r.source + " (" + r.verdict + ")";
+        continue;
+      }
+      I.push_back(r.measured_inertial_number);
+      nu.push_back(r.solid_fraction.mean);
+      nu_err.push_back(std::max(r.solid_fraction.error, 1e-6));
+      mu.push_back(r.friction.mean);
+      mu_err.push_back(std::max(r.friction.error, 1e-6));
+    }
+    const LineFit dil = fit_line(I, nu, nu_err), fri = fit_line(I, mu, mu_err);
+    auto verdict = [&](const LineFit& f) {
+      if (f.points < 3) return std::string("fit rejected: fewer than 3 steady runs");
+      if (!(f.reduced_chi2 <= max_chi2))
+        return "law fails: reduced chi^2 " + show(f.reduced_chi2) + " > " + show(max_chi2);
+      return std::string("linear law holds");
+    };
+    groups.push_back(Json()
+                         .number("cohesion_number", eta)
+                         .number("runs", double(runs.size()))
+                         .number("nu_max", dil.intercept).number("nu_max_error", dil.intercept_error)
+                         .number("a", -dil.slope).number("a_error", dil.slope_error)
+                         .number("dilatancy_reduced_chi2", dil.reduced_chi2)
+                         .text("dilatancy_verdict", verdict(dil))
+                         .number("mu_min", fri.intercept).number("mu_min_error", fri.intercept_error)
+                         .number("b", fri.slope).number("b_error", fri.slope_error)
+                         .number("friction_reduced_chi2", fri.reduced_chi2)
+                         .text("friction_verdict", verdict(fri))
+                         .text("excluded", excluded)
+                         .str());
+    table << "eta " << eta << ": " << I.size() << " steady runs\n"
+          << "  nu  = " << dil.intercept << " ± " << dil.intercept_error << " - (" << -dil.slope
+          << " ± " << dil.slope_error << ") I   chi2/dof " << dil.reduced_chi2 << "  " << verdict(dil) << "\n"
+          << "  mu* = " << fri.intercept << " ± " << fri.intercept_error << " + (" << fri.slope
+          << " ± " << fri.slope_error << ") I   chi2/dof " << fri.reduced_chi2 << "  " << verdict(fri) << "\n";
+    if (!excluded.empty()) table << "  excluded:" << excluded << "\n";
+  }
+  if (vm.count("json")) {
+    std::cout << "[";
+    for (std::size_t k = 0; k < groups.size(); ++k) std::cout << (k ? ",\n" : "\n") << groups[k];
+    std::cout << "\n]\n";
+  } else {
+    std::cout << table.str();
+  }
+  return exit_ok;
+}
+
+int tessellate(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input, output;
+  double margin = 3.0;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "output,o", po::value(&output), "write the frames with nu_i (stream, '-' = stdout, or *.h5)")(
+      "margin", po::value(&margin), "image margin around the cell, in d")("json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze tessellate RUN [-o OUT] [--margin M]\n\nRadical (power) "
+                         "tessellation of every frame (CGAL); per-grain cell area and local solid "
+                         "fraction nu_i; hidden grains counted; sum of areas checked against L H.",
+             options, positional, vm))
+    return exit_ok;
+  auto reader = open_reader(input);
+  std::unique_ptr<TrajectoryWriter> writer;
+  if (!output.empty()) writer = open_writer(output, format_for(output), reader->parameters());
+  RadicalTessellation tessellation(margin);
+  std::size_t frames = 0, hidden = 0;
+  double worst_error = 0.0, mean_nu = 0.0, min_nu = INFINITY, max_nu = 0.0;
+  while (auto record = reader->next()) {
+    auto* frame = std::get_if<Frame>(&*record);
+    if (!frame) {
+      if (writer) writer->write(*record);
+      continue;
+    }
+    tessellation.compute(*frame);
+    ++frames;
+    hidden += tessellation.hidden_count();
+    worst_error = std::max(worst_error, tessellation.area_error());
+    double sum = 0;
+    for (double nu : tessellation.solid_fractions()) {
+      sum += nu;
+      if (nu > 0) min_nu = std::min(min_nu, nu);
+      max_nu = std::max(max_nu, nu);
+    }
+    mean_nu += sum / double(frame->size());
+    if (writer) {
+      frame->local_solid_fraction = tessellation.solid_fractions();
+      writer->write(*frame);
+    }
+  }
+  if (writer) writer->close();
+  if (!reader->problem().empty())
+    std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+  if (frames == 0) throw InputError(reader->source() + ": no frame to tessellate");
+  mean_nu /= double(frames);
+  if (output == "-") return exit_ok;  // stdout carries the frames
+  if (vm.count("json")) {
+    std::cout << Json()
+                     .number("frames", double(frames))
+                     .number("hidden_grains", double(hidden))
+                     .number("max_area_error", worst_error)
+                     .number("mean_local_solid_fraction", mean_nu)
+                     .number("min_local_solid_fraction", min_nu)
+                     .number("max_local_solid_fraction", max_nu)
+                     .number("margin", margin)
+                     .str()
+              << "\n";
+  } else {
+    std::cout << std::setprecision(6) << "frames                " << frames << "\n"
+              << "hidden grains         " << hidden << "\n"
+              << "max |sum A - LH|/LH   " << worst_error << "\n"
+              << "mean nu_i             " << mean_nu << "\n"
+              << "nu_i range            " << min_nu << " .. " << max_nu << "\n";
+  }
+  return exit_ok;
+}
+
+int correlate(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input, method = "fft";
+  double spacing = 0.25, max_radius = 10.0, fit_min = 1.5, margin = 3.0;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "spacing", po::value(&spacing), "grid spacing in d (default d/4)")(
+      "max-radius", po::value(&max_radius), "largest R of F(R), in d")(
+      "fit-min", po::value(&fit_min), "smallest R of the exponential fit (beyond the peak near d)")(
+      "method", po::value(&method), "fft (default) or direct (real-space reference)")(
+      "margin", po::value(&margin), "tessellation image margin, in d")("json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze correlate RUN [--spacing S] [--method fft|direct]\n\n"
+                         "Autocorrelation F(R) of the local solid fraction field, frame-averaged "
+                         "and radially averaged, and the correlation length L_c of an exponential fit.",
+             options, positional, vm))
+    return exit_ok;
+  if (method != "fft" && method != "direct")
+    throw UsageError("--method must be fft or direct; got '" + method + "'");
+  auto reader = open_reader(input);
+  SolidFractionCorrelation correlation(spacing, max_radius,
+                                       method == "fft" ? SolidFractionCorrelation::Method::fft
+                                                       : SolidFractionCorrelation::Method::direct);
+  RadicalTessellation tessellation(margin);
+  while (auto record = reader->next()) {
+    const auto* frame = std::get_if<Frame>(&*record);
+    if (!frame) continue;
+    tessellation.compute(*frame);
+    // ν_i from an upstream `tessellate` is used as given; the cells come from our own pass.
+    const std::vector<double>& nu =
+        frame->local_solid_fraction.empty() ? tessellation.solid_fractions() : frame->local_solid_fraction;
+    correlation.add(*frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
+  }
+  if (!reader->problem().empty())
+    std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+  if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
+  const auto fit = correlation.fit(fit_min);
+  const auto radii = correlation.radii();
+  const auto values = correlation.values();
+  if (vm.count("json")) {
+    std::cout << Json()
+                     .number("frames", double(correlation.frames()))
+                     .text("method", method)
+                     .number("spacing", spacing)
+                     .array("R", radii)
+                     .array("F", values)
+                     .number("anisotropy", correlation.anisotropy())
+                     .raw("correlation_length", fit_json(fit))
+                     .str()
+              << "\n";
+    return exit_ok;
+  }
+  std::cout << "# frames " << correlation.frames() << ", method " << method << ", spacing "
+            << spacing << ", anisotropy " << correlation.anisotropy() << "\n# ";
+  print_fit(std::cout, "L_c", fit);
+  std::cout << "# R F(R)\n" << std::setprecision(6);
+  for (std::size_t k = 0; k < radii.size(); ++k) std::cout << radii[k] << " " << values[k] << "\n";
+  return exit_ok;
+}
+
+int persistence(int argc, char** argv) {
+  po::options_description options("options");
+  std::vector<std::string> inputs;
+  std::size_t max_lag = 0;
+  double floor = 0.05;
+  options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs ('-' = stdin)")(
+      "max-lag", po::value(&max_lag), "largest lag in frames (default: half the frames)")(
+      "floor", po::value(&floor), "fit P(D) down to this value")("json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", -1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze persistence RUN... [--json]\n\nContact persistence P(D), "
+                         "D = shear rate x T, averaged over time origins; D_p from an exponential "
+                         "fit; with several runs, a check that their curves collapse.",
+             options, positional, vm))
+    return exit_ok;
+  std::vector<ContactPersistence> curves;
+  std::vector<std::string> names;
+  for (const auto& in : inputs) {
+    auto reader = open_reader(in);
+    ContactPersistence p(max_lag);
+    while (auto record = reader->next())
+      if (const auto* f = std::get_if<Frame>(&*record)) {
+        f->validate();
+        p.add(*f);
+      }
+    if (!reader->problem().empty())
+      std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+    try {
+      p.compute();
+    } catch (const InputError& e) {
+      throw InputError(reader->source() + ": " + e.what());
+    }
+    curves.push_back(std::move(p));
+    names.push_back(reader->source());
+  }
+  // Collapse: every curve against the first, linearly interpolated on its strain lags.
+  double collapse = 0.0;
+  for (std::size_t c = 1; c < curves.size(); ++c) {
+    const auto& ref = curves[0];
+    const auto& other = curves[c];
+    for (std::size_t k = 0; k < ref.strain_lags().size(); ++k) {
+      const double d = ref.strain_lags()[k];
+      const auto& x = other.strain_lags();
+      if (d > x.back()) break;
+      const std::size_t j = std::min<std::size_t>(x.size() - 1, std::upper_bound(x.begin(), x.end(), d) - x.begin());
+      const std::size_t i = j == 0 ? 0 : j - 1;
+      const double t = x[j] > x[i] ? (d - x[i]) / (x[j] - x[i]) : 0.0;
+      const double value = other.values()[i] + t * (other.values()[j] - other.values()[i]);
+      collapse = std::max(collapse, std::abs(value - ref.values()[k]));
+    }
+  }
+  if (vm.count("json")) {
+    std::cout << "{\n  \"runs\": [";
+    for (std::size_t c = 0; c < curves.size(); ++c)
+      std::cout << (c ? ",\n" : "\n")
+                << Json()
+                       .text("source", names[c])
+                       .number("frames", double(curves[c].frames()))
+                       .array("D", curves[c].strain_lags())
+                       .array("P", curves[c].values())
+                       .raw("persistence_strain", fit_json(curves[c].fit(floor)))
+                       .str();
+    std::cout << "\n  ]";
+    if (curves.size() > 1)
+      std::cout << ",\n  \"collapse_max_difference\": " << collapse << ",\n  \"collapse\": "
+                << (collapse < 0.05 ? "true" : "false");
+    std::cout << "\n}\n";
+    return exit_ok;
+  }
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    std::cout << "# " << names[c] << ": " << curves[c].frames() << " frames; ";
+    print_fit(std::cout, "D_p", curves[c].fit(floor));
+    std::cout << "# D P(D)\n" << std::setprecision(6);
+    for (std::size_t k = 0; k < curves[c].values().size(); ++k)
+      std::cout << curves[c].strain_lags()[k] << " " << curves[c].values()[k] << "\n";
+  }
+  if (curves.size() > 1)
+    std::cout << "# collapse: max |P_a(D) - P_b(D)| = " << collapse
+              << (collapse < 0.05 ? " (curves collapse)" : " (curves do not collapse)") << "\n";
+  return exit_ok;
+}
+
+}  // namespace gs::analyze

@@ -1,0 +1,157 @@
+#include "correlation.hpp"
+
+#include <fftw3.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "error.hpp"
+
+namespace gs::analyze {
+
+/// FFTW buffers and plans, owned once and reused across frames.
+struct SolidFractionCorrelation::Plans {
+  double* real = nullptr;
+  fftw_complex* spectrum = nullptr;
+  fftw_plan forward = nullptr, backward = nullptr;
+  Plans(std::size_t nx, std::size_t ny) {
+    real = fftw_alloc_real(nx * ny);
+    spectrum = fftw_alloc_complex(ny * (nx / 2 + 1));
+    if (!real || !spectrum) throw InputError("cannot allocate FFT buffers");
+    // Row-major [ny][nx]: x varies fastest.
+    forward = fftw_plan_dft_r2c_2d(int(ny), int(nx), real, spectrum, FFTW_ESTIMATE);
+    backward = fftw_plan_dft_c2r_2d(int(ny), int(nx), spectrum, real, FFTW_ESTIMATE);
+  }
+  ~Plans() {
+    if (forward) fftw_destroy_plan(forward);
+    if (backward) fftw_destroy_plan(backward);
+    fftw_free(real);
+    fftw_free(spectrum);
+  }
+  Plans(const Plans&) = delete;
+  Plans& operator=(const Plans&) = delete;
+};
+
+SolidFractionCorrelation::SolidFractionCorrelation(double spacing, double max_radius, Method method)
+    : m_spacing(spacing), m_max_radius(max_radius), m_method(method) {
+  if (!(spacing > 0)) throw UsageError("--spacing must be > 0; got " + show(spacing));
+  if (!(max_radius > spacing)) throw UsageError("--max-radius must exceed the spacing; got " + show(max_radius));
+  const auto bins = static_cast<std::size_t>(std::ceil(max_radius / spacing)) + 1;
+  for (auto* v : {&m_sum, &m_count, &m_sum_x, &m_count_x, &m_sum_y, &m_count_y}) v->assign(bins, 0.0);
+}
+
+SolidFractionCorrelation::~SolidFractionCorrelation() = default;
+
+void SolidFractionCorrelation::add(const Frame& frame, const std::function<double(Vec2)>& field) {
+  const Box& box = frame.box;
+  if (m_frames == 0) {
+    m_nx = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(box.length() / m_spacing)));
+    m_ny = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(box.height() / m_spacing)));
+    m_plans = std::make_unique<Plans>(m_nx, m_ny);
+  }
+  const std::size_t nx = m_nx, ny = m_ny, cells = nx * ny;
+  std::vector<double> values(cells);
+  double mean = 0.0;
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      Vec2 r = box.from_fractional({(double(i) + 0.5) / double(nx), (double(j) + 0.5) / double(ny)});
+      box.wrap(r);
+      const double v = field(r);
+      if (!std::isfinite(v)) throw InputError("frame at step " + std::to_string(frame.step) + ": non-finite field value");
+      values[j * nx + i] = v;
+      mean += v;
+    }
+  mean /= double(cells);
+  for (double& v : values) v -= mean;
+  const std::size_t bins = m_sum.size();
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0), sx(bins, 0.0), cx(bins, 0.0), sy(bins, 0.0),
+      cy(bins, 0.0);
+  auto accumulate = [&](Vec2 lag, double c) {
+    const Vec2 R = box.minimum_image(lag);
+    const double radius = norm(R);
+    const auto b = static_cast<std::size_t>(std::lround(radius / m_spacing));
+    if (b >= bins) return;
+    sum[b] += c;
+    count[b] += 1.0;
+    const double angle = std::atan2(std::abs(R.y), std::abs(R.x));
+    if (angle < std::numbers::pi / 8) { sx[b] += c; cx[b] += 1.0; }
+    if (angle > 3 * std::numbers::pi / 8) { sy[b] += c; cy[b] += 1.0; }
+  };
+  double variance = 0.0;
+  for (double v : values) variance += v * v;
+  variance /= double(cells);
+  if (!(variance > 0)) throw InputError("frame at step " + std::to_string(frame.step) + ": the field is uniform; F(R) is undefined");
+  if (m_method == Method::fft) {
+    std::copy(values.begin(), values.end(), m_plans->real);
+    fftw_execute(m_plans->forward);
+    const std::size_t half = nx / 2 + 1;
+    for (std::size_t k = 0; k < ny * half; ++k) {
+      const double re = m_plans->spectrum[k][0], im = m_plans->spectrum[k][1];
+      m_plans->spectrum[k][0] = re * re + im * im;
+      m_plans->spectrum[k][1] = 0.0;
+    }
+    fftw_execute(m_plans->backward);
+    // c2r is unnormalised: divide by cells for the inverse and by cells for the mean.
+    const double norm_factor = 1.0 / (double(cells) * double(cells) * variance);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const Vec2 lag = box.from_fractional({double(i) / double(nx), double(j) / double(ny)});
+        accumulate(lag, m_plans->real[j * nx + i] * norm_factor);
+      }
+  } else {
+    // Real space: each lag's product averaged over every grid point, for the lags with
+    // |R| ≤ max_radius (the grid's lags, so it must agree with the FFT to round-off).
+    const auto rx = static_cast<long>(std::ceil((m_max_radius + std::abs(box.offset())) / box.length() * double(nx))) + 1;
+    const auto ry = static_cast<long>(std::ceil(m_max_radius / box.height() * double(ny))) + 1;
+    for (long dj = -ry; dj <= ry; ++dj)
+      for (long di = -rx; di <= rx; ++di) {
+        const Vec2 lag = box.from_fractional({double(di) / double(nx), double(dj) / double(ny)});
+        if (norm(lag) > m_max_radius + m_spacing) continue;
+        const std::size_t si = static_cast<std::size_t>(((di % long(nx)) + long(nx)) % long(nx));
+        const std::size_t sj = static_cast<std::size_t>(((dj % long(ny)) + long(ny)) % long(ny));
+        double c = 0.0;
+        for (std::size_t j = 0; j < ny; ++j) {
+          const std::size_t j2 = (j + sj) % ny;
+          for (std::size_t i = 0; i < nx; ++i) c += values[j * nx + i] * values[j2 * nx + (i + si) % nx];
+        }
+        accumulate(lag, c / (double(cells) * variance));
+      }
+  }
+  for (std::size_t b = 0; b < bins; ++b) {
+    if (count[b] > 0) { m_sum[b] += sum[b] / count[b]; m_count[b] += 1.0; }
+    if (cx[b] > 0) { m_sum_x[b] += sx[b] / cx[b]; m_count_x[b] += 1.0; }
+    if (cy[b] > 0) { m_sum_y[b] += sy[b] / cy[b]; m_count_y[b] += 1.0; }
+  }
+  ++m_frames;
+}
+
+std::vector<double> SolidFractionCorrelation::radii() const {
+  std::vector<double> r;
+  for (std::size_t b = 0; b < m_sum.size(); ++b)
+    if (m_count[b] > 0) r.push_back(double(b) * m_spacing);
+  return r;
+}
+
+std::vector<double> SolidFractionCorrelation::values() const {
+  std::vector<double> v;
+  for (std::size_t b = 0; b < m_sum.size(); ++b)
+    if (m_count[b] > 0) v.push_back(m_sum[b] / m_count[b]);
+  return v;
+}
+
+double SolidFractionCorrelation::anisotropy() const {
+  double total = 0.0;
+  std::size_t n = 0;
+  for (std::size_t b = 1; b < m_sum.size() && double(b) * m_spacing <= 3.0; ++b)
+    if (m_count_x[b] > 0 && m_count_y[b] > 0) {
+      total += std::abs(m_sum_x[b] / m_count_x[b] - m_sum_y[b] / m_count_y[b]);
+      ++n;
+    }
+  return n ? total / double(n) : 0.0;
+}
+
+ExponentialFit SolidFractionCorrelation::fit(double fit_min, double floor) const {
+  return fit_exponential(radii(), values(), fit_min, m_max_radius, floor, false);
+}
+
+}  // namespace gs::analyze

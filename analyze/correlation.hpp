@@ -1,0 +1,46 @@
+// Autocorrelation F(R) of the local solid fraction field (Rognon et al., eq. 5), by FFT on a
+// grid in the cell's fractional (sheared) coordinates, and a real-space reference estimator.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "frame.hpp"
+#include "statistics.hpp"
+
+namespace gs::analyze {
+
+/// The field is sampled at the centres of an n_x × n_y grid in fractional coordinates s, so it
+/// is exactly periodic under the Lees–Edwards lattice whatever δ is; a lag Δs maps to the
+/// Cartesian R = Δs_x a + Δs_y b (minimum image through Box). n_x, n_y are fixed by the first
+/// frame (L/spacing, H/spacing) and the FFTW plans are reused for every later frame.
+class SolidFractionCorrelation {
+ public:
+  enum class Method { fft, direct };
+  /// spacing: grid spacing in d; max_radius: largest R of the radial profile.
+  SolidFractionCorrelation(double spacing, double max_radius, Method method = Method::fft);
+  ~SolidFractionCorrelation();
+
+  /// Adds one frame; field(r) returns ν at a point r of the primary cell.
+  void add(const Frame& frame, const std::function<double(Vec2)>& field);
+
+  std::size_t frames() const { return m_frames; }
+  /// Radial bins (centres), frame-averaged F(R), with F(0) = 1.
+  std::vector<double> radii() const;
+  std::vector<double> values() const;
+  /// Mean |F_x(R) − F_y(R)| over R ≤ 3 between lags within 22.5° of the x and y axes.
+  double anisotropy() const;
+  /// F(R) ≈ exp(−R / L_c) over [fit_min, R where F < floor].
+  ExponentialFit fit(double fit_min, double floor = 0.05) const;
+
+ private:
+  struct Plans;
+  double m_spacing, m_max_radius;
+  Method m_method;
+  std::unique_ptr<Plans> m_plans;
+  std::size_t m_nx = 0, m_ny = 0, m_frames = 0;
+  std::vector<double> m_sum, m_count, m_sum_x, m_count_x, m_sum_y, m_count_y;
+};
+
+}  // namespace gs::analyze

@@ -1,0 +1,77 @@
+#include "persistence.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "error.hpp"
+
+namespace gs::analyze {
+
+void ContactPersistence::add(const Frame& frame) {
+  std::vector<std::uint32_t> active;
+  active.reserve(frame.contacts.size());
+  for (std::size_t k = 0; k < frame.contacts.size(); ++k) {
+    auto a = static_cast<std::uint64_t>(frame.id[frame.contacts.i[k]]);
+    auto b = static_cast<std::uint64_t>(frame.id[frame.contacts.j[k]]);
+    if (a > b) std::swap(a, b);
+    const std::uint64_t key = (a << 32) | (b & 0xFFFFFFFFu);
+    const auto [it, fresh] = m_index.emplace(key, static_cast<std::uint32_t>(m_index.size()));
+    active.push_back(it->second);
+  }
+  // A pair listed twice is one contact.
+  std::sort(active.begin(), active.end());
+  active.erase(std::unique(active.begin(), active.end()), active.end());
+  m_frame_contacts.push_back(std::move(active));
+  m_frame_strain.push_back(frame.strain);
+  m_frame_time.push_back(frame.time);
+}
+
+void ContactPersistence::compute() {
+  const std::size_t frames = m_frame_contacts.size();
+  if (frames < 2) throw InputError("persistence needs at least 2 frames; got " + std::to_string(frames));
+  if (m_index.empty()) throw InputError("persistence: the trajectory has no contacts in any frame");
+  const double spacing = (m_frame_strain.back() - m_frame_strain.front()) / double(frames - 1);
+  for (std::size_t t = 1; t < frames; ++t)
+    if (!(std::abs(m_frame_strain[t] - m_frame_strain[t - 1] - spacing) <= 1e-6 * std::abs(spacing) + 1e-12))
+      throw InputError("persistence: frames are not evenly spaced in strain (frame " + std::to_string(t) +
+                       ": " + show(m_frame_strain[t] - m_frame_strain[t - 1]) + " vs " + show(spacing) + ")");
+  const double time_spacing = (m_frame_time.back() - m_frame_time.front()) / double(frames - 1);
+  const std::size_t words = (frames + 63) / 64;
+  const std::size_t contacts = m_index.size();
+  std::vector<std::uint64_t> bits(contacts * words, 0);
+  std::vector<double> active_at(frames);
+  for (std::size_t t = 0; t < frames; ++t) {
+    active_at[t] = double(m_frame_contacts[t].size());
+    for (std::uint32_t c : m_frame_contacts[t]) bits[c * words + t / 64] |= std::uint64_t(1) << (t % 64);
+  }
+  const std::size_t max_lag = std::min(frames - 1, m_max_lag ? m_max_lag : frames / 2);
+  m_lags.assign(max_lag + 1, 0.0);
+  m_time_lags.assign(max_lag + 1, 0.0);
+  m_values.assign(max_lag + 1, 0.0);
+  std::vector<double> origins_sum(frames + 1, 0.0);  // prefix sums of |C(t)|
+  for (std::size_t t = 0; t < frames; ++t) origins_sum[t + 1] = origins_sum[t] + active_at[t];
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::size_t lag = 0; lag <= max_lag; ++lag) {
+    const std::size_t q = lag / 64, r = lag % 64;
+    std::uint64_t count = 0;
+    for (std::size_t c = 0; c < contacts; ++c) {
+      const std::uint64_t* b = &bits[c * words];
+      for (std::size_t w = 0; w + q < words; ++w) {
+        std::uint64_t shifted = b[w + q] >> r;
+        if (r && w + q + 1 < words) shifted |= b[w + q + 1] << (64 - r);
+        count += static_cast<std::uint64_t>(std::popcount(b[w] & shifted));
+      }
+    }
+    const double origins = origins_sum[frames - lag];  // contacts at t for t + lag in range
+    m_values[lag] = origins > 0 ? double(count) / origins : 0.0;
+    m_lags[lag] = double(lag) * spacing;
+    m_time_lags[lag] = double(lag) * time_spacing;
+  }
+}
+
+ExponentialFit ContactPersistence::fit(double floor) const {
+  return fit_exponential(m_lags, m_values, 0.0, m_lags.empty() ? 0.0 : m_lags.back(), floor, true);
+}
+
+}  // namespace gs::analyze

@@ -1,0 +1,42 @@
+// Contact persistence P(T) (Rognon et al. §4.2): the fraction of the contacts active at t that
+// are also active at t + T, even if broken in between, averaged over time origins t.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "frame.hpp"
+#include "statistics.hpp"
+
+namespace gs::analyze {
+
+/// Accumulates per-frame contact lists (pairs keyed by grain ids), then computes P at every
+/// lag. Each distinct contact gets a bitset of the frames where it is active; the numerator at
+/// lag T is Σ_c popcount(b_c & (b_c >> T)), so the cost is (contacts × lags × frames / 64).
+class ContactPersistence {
+ public:
+  /// max_lag 0 means half the number of frames.
+  explicit ContactPersistence(std::size_t max_lag = 0) : m_max_lag(max_lag) {}
+
+  void add(const Frame& frame);
+  /// Throws InputError if no frame had contacts or frames are not evenly spaced in strain.
+  void compute();
+
+  std::size_t frames() const { return m_frame_strain.size(); }
+  /// D = γ̇ T of each lag (strain), and P(D); P(0) = 1.
+  const std::vector<double>& strain_lags() const { return m_lags; }
+  const std::vector<double>& time_lags() const { return m_time_lags; }
+  const std::vector<double>& values() const { return m_values; }
+  /// P(D) ≈ exp(−D / D_p) through P(0) = 1, over the points with P > floor.
+  ExponentialFit fit(double floor = 0.05) const;
+
+ private:
+  std::size_t m_max_lag;
+  std::unordered_map<std::uint64_t, std::uint32_t> m_index;
+  std::vector<std::vector<std::uint32_t>> m_frame_contacts;
+  std::vector<double> m_frame_strain, m_frame_time;
+  std::vector<double> m_lags, m_time_lags, m_values;
+};
+
+}  // namespace gs::analyze

@@ -1,0 +1,50 @@
+// Statistics shared by the analyses: steady-state detection, block-average errors, fits.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gs::analyze {
+
+/// Mean and its standard error from blocking (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461,
+/// 1989): the series is halved repeatedly and the largest error estimate over the levels with
+/// at least 8 blocks is kept, which bounds the effect of correlations between samples.
+struct Estimate {
+  double mean = 0.0;
+  double error = 0.0;
+  std::size_t samples = 0;
+};
+Estimate block_average(const std::vector<double>& series);
+
+/// First index of the steady state by the marginal standard error rule (MSER, White 1997):
+/// the truncation that minimises the standard error of the remaining mean, searched over the
+/// first half of the series.
+std::size_t steady_state_start(const std::vector<double>& series);
+
+/// Fit of y ≈ A exp(−x / scale) by least squares on ln y, over the points with x in
+/// [x_min, x_max] and y > floor. With fixed_amplitude the fit is through A = 1.
+struct ExponentialFit {
+  double scale = 0.0;      ///< L_c or D_p
+  double scale_error = 0.0;
+  double amplitude = 1.0;
+  double x_min = 0.0, x_max = 0.0;
+  std::size_t points = 0;
+  double residual = 0.0;   ///< RMS of ln y − model
+  bool holds = false;
+  std::string verdict;     ///< "exponential" or the reason the fit is rejected
+};
+ExponentialFit fit_exponential(const std::vector<double>& x, const std::vector<double>& y,
+                               double x_min, double x_max, double floor, bool fixed_amplitude,
+                               double max_residual = 0.15);
+
+/// Weighted straight line y = a + b x with standard errors and reduced χ².
+struct LineFit {
+  double intercept = 0.0, intercept_error = 0.0;
+  double slope = 0.0, slope_error = 0.0;
+  double reduced_chi2 = 0.0;
+  std::size_t points = 0;
+};
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& sigma);
+
+}  // namespace gs::analyze
