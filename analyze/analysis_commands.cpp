@@ -467,6 +467,9 @@ int persistence(int argc, char** argv) {
     } catch (const InputError& e) {
       throw InputError(reader->source() + ": " + e.what());
     }
+    if (p.dropped_frames())
+      std::cerr << "gs-analyze: note: " << reader->source() << ": left out the last "
+                << p.dropped_frames() << " frame(s), off the even strain spacing\n";
     curves.push_back(std::move(p));
     names.push_back(reader->source());
   }

@@ -28,15 +28,19 @@ void ContactPersistence::add(const Frame& frame) {
 }
 
 void ContactPersistence::compute() {
-  const std::size_t frames = m_frame_contacts.size();
-  if (frames < 2) throw InputError("persistence needs at least 2 frames; got " + std::to_string(frames));
-  if (m_index.empty()) throw InputError("persistence: the trajectory has no contacts in any frame");
-  const double spacing = (m_frame_strain.back() - m_frame_strain.front()) / double(frames - 1);
-  for (std::size_t t = 1; t < frames; ++t)
-    if (!(std::abs(m_frame_strain[t] - m_frame_strain[t - 1] - spacing) <= 1e-6 * std::abs(spacing) + 1e-12))
-      throw InputError("persistence: frames are not evenly spaced in strain (frame " + std::to_string(t) +
-                       ": " + show(m_frame_strain[t] - m_frame_strain[t - 1]) + " vs " + show(spacing) + ")");
-  const double time_spacing = (m_frame_time.back() - m_frame_time.front()) / double(frames - 1);
+  if (m_frame_contacts.size() < 2)
+    throw InputError("persistence needs at least 2 frames; got " + std::to_string(m_frame_contacts.size()));
+  if (m_index.empty()) throw InputError("the trajectory has no contacts in any frame");
+  // Lags need evenly spaced frames. A run's last frame, written at its final step, may fall
+  // off the grid: the evenly spaced prefix is used and the rest counted in dropped_frames().
+  const double spacing = m_frame_strain[1] - m_frame_strain[0];
+  if (!(spacing > 0)) throw InputError("frames do not advance in strain");
+  std::size_t frames = 2;
+  while (frames < m_frame_strain.size() &&
+         std::abs(m_frame_strain[frames] - m_frame_strain[frames - 1] - spacing) <= 1e-3 * spacing)
+    ++frames;
+  m_dropped = m_frame_strain.size() - frames;
+  const double time_spacing = (m_frame_time[frames - 1] - m_frame_time[0]) / double(frames - 1);
   const std::size_t words = (frames + 63) / 64;
   const std::size_t contacts = m_index.size();
   std::vector<std::uint64_t> bits(contacts * words, 0);

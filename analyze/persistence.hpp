@@ -20,10 +20,12 @@ class ContactPersistence {
   explicit ContactPersistence(std::size_t max_lag = 0) : m_max_lag(max_lag) {}
 
   void add(const Frame& frame);
-  /// Throws InputError if no frame had contacts or frames are not evenly spaced in strain.
+  /// Throws InputError if no frame had contacts or fewer than 2 frames are evenly spaced.
   void compute();
 
-  std::size_t frames() const { return m_frame_strain.size(); }
+  std::size_t frames() const { return m_frame_strain.size() - m_dropped; }
+  /// Trailing frames left out because they break the even spacing in strain.
+  std::size_t dropped_frames() const { return m_dropped; }
   /// D = γ̇ T of each lag (strain), and P(D); P(0) = 1.
   const std::vector<double>& strain_lags() const { return m_lags; }
   const std::vector<double>& time_lags() const { return m_time_lags; }
@@ -33,6 +35,7 @@ class ContactPersistence {
 
  private:
   std::size_t m_max_lag;
+  std::size_t m_dropped = 0;
   std::unordered_map<std::uint64_t, std::uint32_t> m_index;
   std::vector<std::vector<std::uint32_t>> m_frame_contacts;
   std::vector<double> m_frame_strain, m_frame_time;

@@ -26,7 +26,7 @@ struct SimParameters {
   double time_step = 0.02;         ///< dt / t_c, t_c the collision time of the lightest pair
   double pressure_damping = 50.0;  ///< g_P in sqrt(m P) units (SPEC §3: dH/dt = (σ_yy−P)L/g_P)
   double aspect_ratio = 1.0;       ///< L / H of the cell at the target solid fraction 0.8
-  double initial_solid_fraction = 0.4;  ///< of the random, contact-free start
+  double initial_solid_fraction = 0.45;  ///< of the random, contact-free start
   double skin = 0.3;               ///< Verlet skin, d
   double frame_every = 0.5;        ///< strain between configurations written
   double observe_every = 0.01;     ///< strain between observable samples

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -87,6 +88,8 @@ void Simulation::random_start() {
     r = 0.5 * d;
     area += pi * r * r;
   }
+  // Largest first: random sequential deposition then reaches ν = 0.5 without jamming.
+  std::sort(m_radius.begin(), m_radius.end(), std::greater<>());
   // Uniform density chosen so that the mean mass is exactly m = 1.
   const double density = static_cast<double>(n) / area;
   m_mass.resize(n);

@@ -72,6 +72,38 @@ expect export-local grep -q 'ITEM: ENTRIES index id1 id2 fn ft overlap' dump.loc
 check export-xyz 0 "$analyze" export piped.h5 --format xyz -o run.xyz
 expect export-xyz-lattice grep -q 'Lattice=' run.xyz
 
+# The analyses on a short dense run.
+"$sim" -N 300 --strain 6 --frame-every 0.1 -q -o dense.h5
+check rheology 0 "$analyze" rheology dense.h5 --json
+expect rheology-pressure grep -q '"sigma_yy"' out.txt
+check tessellate 0 "$analyze" tessellate dense.h5 -o tess.h5 --json
+expect tessellate-hidden grep -q '"hidden_grains": 0' out.txt
+expect tessellate-field /usr/bin/python3 -c "import h5py,sys; f=h5py.File('tess.h5'); sys.exit(0 if f['particles/disks/local_solid_fraction/value'].shape == f['particles/disks/position/value'].shape[:2] else 1)"
+check correlate-fft 0 "$analyze" correlate dense.h5 --json
+mv out.txt fft.json
+check correlate-direct 0 "$analyze" correlate dense.h5 --method direct --max-radius 4 --json
+mv out.txt direct.json
+expect fft-matches-direct /usr/bin/python3 -c "
+import json, sys
+a, b = json.load(open('fft.json')), json.load(open('direct.json'))
+n = len(b['F'])
+d = max(abs(x - y) for x, y in zip(a['F'][:n], b['F']))
+print('max |F_fft - F_direct| =', d)
+sys.exit(0 if d < 0.02 and abs(a['F'][0] - 1) < 1e-12 else 1)"
+check persistence 0 "$analyze" persistence dense.h5 --json
+expect persistence-fit grep -q '"persistence_strain"' out.txt
+"$sim" -N 300 --strain 0.5 --frame-every 0.1 -q -o - | "$analyze" tessellate - -o - | "$analyze" correlate - --json >pipe.json
+expect pipeline-correlate grep -q '"correlation_length"' pipe.json
+"$sim" -N 100 --strain 0.0002 --frame-every 0.00005 -q -o dilute.gs
+check persistence-no-contacts 1 "$analyze" persistence dilute.gs
+check tessellate-empty 1 "$analyze" tessellate empty.h5
+check tessellate-small-margin 1 "$analyze" tessellate dense.h5 --margin 0.01 -o never.h5
+expect tessellate-nothing-half-written test ! -e never.h5
+cp dense.h5 nan.h5
+/usr/bin/python3 -c "import h5py; f=h5py.File('nan.h5','r+'); d=f['particles/disks/position/value']; x=d[2]; x[7,0]=float('nan'); d[2]=x"
+check frame-with-nan 1 "$analyze" tessellate nan.h5
+expect nan-names-particle grep -q 'particle 7' err.txt
+
 # A truncated stream: every complete frame is kept and the damage is reported.
 "$sim" -N 200 --strain 0.2 --frame-every 0.05 -q -o full.gs
 size=$(stat -c %s full.gs)
