@@ -24,3 +24,10 @@ set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 300)
 set(GS_TEST_LIBS gs_analysis)
 gs_test(test_tessellation unit test_tessellation.cpp)
 gs_test(test_analysis unit test_analysis.cpp)
+
+# Benchmarks print their figures; they are not tests (docs/performance.md).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_analysis bench/bench_analysis.cpp)
+  target_link_libraries(bench_analysis PRIVATE gs_analysis gs_engine benchmark::benchmark)
+endif()
