@@ -46,6 +46,24 @@ class Box {
   /// Minimum image that also returns the number of b-vectors subtracted (the image row).
   Vec2 minimum_image(Vec2 dr, int& image_row) const;
 
+  /// Minimum image of the separation of two points of the primary cell (|dr_x| < L,
+  /// |dr_y| < H), by comparisons instead of divisions: the simulator's hot path.
+  Vec2 minimum_image_in_cell(Vec2 dr, int& image_row) const {
+    image_row = 0;
+    if (dr.y > 0.5 * m_height) {
+      dr.y -= m_height;
+      dr.x -= m_offset;
+      image_row = 1;
+    } else if (dr.y < -0.5 * m_height) {
+      dr.y += m_height;
+      dr.x += m_offset;
+      image_row = -1;
+    }
+    if (dr.x > 0.5 * m_length) dr.x -= m_length;
+    else if (dr.x < -0.5 * m_length) dr.x += m_length;
+    return dr;
+  }
+
   Vec2 to_fractional(Vec2 r) const;
   Vec2 from_fractional(Vec2 s) const;
 

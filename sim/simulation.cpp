@@ -30,7 +30,7 @@ Simulation::Simulation(const SimParameters& parameters) : m_parameters(parameter
   random_start();
   initialise_derived();
   rebuild_pairs();
-  compute_forces();
+  compute_forces(false);
 }
 
 Simulation::Simulation(const SimParameters& parameters, const Frame& start)
@@ -46,16 +46,22 @@ Simulation::Simulation(const SimParameters& parameters, const Frame& start)
   m_radius = start.radius;
   m_mass = start.mass;
   m_id = start.id;
+  m_original.resize(m_position.size());
+  for (std::size_t k = 0; k < m_original.size(); ++k) m_original[k] = static_cast<std::uint32_t>(k);
   m_strain = 0.0;
   initialise_derived();
   rebuild_pairs();
-  compute_forces();
+  compute_forces(false);
 }
 
 void Simulation::initialise_derived() {
   const std::size_t n = m_position.size();
-  m_inertia.resize(n);
-  for (std::size_t k = 0; k < n; ++k) m_inertia[k] = 0.5 * m_mass[k] * m_radius[k] * m_radius[k];
+  m_inverse_mass.resize(n);
+  m_inverse_inertia.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    m_inverse_mass[k] = 1.0 / m_mass[k];
+    m_inverse_inertia[k] = 1.0 / (0.5 * m_mass[k] * m_radius[k] * m_radius[k]);  // disk
+  }
   m_force.assign(n, Vec2{});
   m_torque.assign(n, 0.0);
   // The lightest pair sets t_c: its collision is the shortest.
@@ -136,10 +142,32 @@ void Simulation::random_start() {
   m_omega.assign(n, -0.5 * rate);  // the mean spin of simple shear
   for (std::size_t k = 0; k < n; ++k) m_velocity[k] = {rate * (m_position[k].y - 0.5 * height), 0.0};
   m_id.resize(n);
-  for (std::size_t k = 0; k < n; ++k) m_id[k] = static_cast<std::int64_t>(k);
+  m_original.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    m_id[k] = static_cast<std::int64_t>(k);
+    m_original[k] = static_cast<std::uint32_t>(k);
+  }
 }
 
 // --- neighbour list --------------------------------------------------------------------------
+
+void Simulation::sort_spatially(const std::vector<std::uint32_t>& order) {
+  auto permute = [&](auto& v) {
+    auto copy = v;
+    for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+  };
+  permute(m_position);
+  permute(m_velocity);
+  permute(m_force);
+  permute(m_omega);
+  permute(m_torque);
+  permute(m_radius);
+  permute(m_mass);
+  permute(m_inverse_mass);
+  permute(m_inverse_inertia);
+  permute(m_id);
+  permute(m_original);
+}
 
 void Simulation::rebuild_pairs() {
   const std::size_t n = size();
@@ -149,10 +177,22 @@ void Simulation::rebuild_pairs() {
   if (!(3.0 * reach <= length) || !(3.0 * reach <= height))
     throw Divergence(m_step, "the cell (" + show(length) + " x " + show(height) +
                                  ") became smaller than 3 interaction ranges");
+  // Springs and previous overlaps of the old list, keyed by the grains' original indices so
+  // that they survive the reordering below.
+  auto key = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint64_t x = m_original[a], y = m_original[b];
+    return x < y ? (x << 32) | y : (y << 32) | x;
+  };
+  struct History { std::uint64_t key; double xi, h; };
+  std::vector<History> history;
+  for (std::size_t p = 0; p < m_pair_i.size(); ++p)
+    if (m_pair_xi[p] != 0.0 || m_pair_h[p] > 0.0)
+      history.push_back({key(m_pair_i[p], m_pair_j[p]), m_pair_xi[p], m_pair_h[p]});
+  std::sort(history.begin(), history.end(), [](const History& u, const History& v) { return u.key < v.key; });
+
   const int nx = static_cast<int>(length / reach), ny = static_cast<int>(height / reach);
   const double wx = length / nx, wy = height / ny;
-  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(nx) * ny + 1, 0), cell_of(n),
-      sorted(n);
+  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(nx) * ny + 1, 0), cell_of(n), order(n);
   for (std::size_t k = 0; k < n; ++k) {
     const int cx = std::min(nx - 1, static_cast<int>(m_position[k].x / wx));
     const int cy = std::min(ny - 1, static_cast<int>(m_position[k].y / wy));
@@ -162,8 +202,13 @@ void Simulation::rebuild_pairs() {
   for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) sorted[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < n; ++k) order[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
   }
+  // Grains of a cell become contiguous in memory (the cache locality the pair loop needs).
+  sort_spatially(order);
+  for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
+    for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) cell_of[k] = static_cast<std::uint32_t>(c);
+
   // Candidates j > i from the three rows around i; across the top (bottom) boundary the row of
   // images is shifted by +δ (−δ), so the x range of cells to visit moves with it.
   std::vector<std::vector<std::uint32_t>> found(n);
@@ -183,41 +228,40 @@ void Simulation::rebuild_pairs() {
       for (int c = first; c <= last && c < first + nx; ++c) {
         const int cx = ((c % nx) + nx) % nx;
         const std::size_t bin = static_cast<std::size_t>(row * nx + cx);
-        for (std::uint32_t s = cell_start[bin]; s < cell_start[bin + 1]; ++s) {
-          const std::uint32_t j = sorted[s];
+        for (std::uint32_t j = cell_start[bin]; j < cell_start[bin + 1]; ++j) {
           if (j <= i) continue;
           const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
-          if (norm2(m_box.minimum_image(m_position[j] - ri)) < cutoff * cutoff) mine.push_back(j);
+          int image_row;
+          if (norm2(m_box.minimum_image_in_cell(m_position[j] - ri, image_row)) < cutoff * cutoff)
+            mine.push_back(j);
         }
       }
     }
     std::sort(mine.begin(), mine.end());
     mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
   }
-  // Assemble in (i, j) order and carry tangential springs over from the previous list.
-  std::vector<std::uint32_t> pi_new, pj_new;
-  std::vector<double> xi_new, h_new;
   std::size_t total = 0;
   for (const auto& f : found) total += f.size();
-  pi_new.reserve(total);
-  pj_new.reserve(total);
-  xi_new.reserve(total);
-  std::size_t old = 0;
+  m_pair_i.clear();
+  m_pair_j.clear();
+  m_pair_i.reserve(total);
+  m_pair_j.reserve(total);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t j : found[i]) {
-      while (old < m_pair_i.size() &&
-             (m_pair_i[old] < i || (m_pair_i[old] == i && m_pair_j[old] < j)))
-        ++old;
-      const bool kept = old < m_pair_i.size() && m_pair_i[old] == i && m_pair_j[old] == j;
-      pi_new.push_back(static_cast<std::uint32_t>(i));
-      pj_new.push_back(j);
-      xi_new.push_back(kept ? m_pair_xi[old] : 0.0);
-      h_new.push_back(kept ? m_pair_h[old] : 0.0);
+      m_pair_i.push_back(static_cast<std::uint32_t>(i));
+      m_pair_j.push_back(j);
     }
-  m_pair_i = std::move(pi_new);
-  m_pair_j = std::move(pj_new);
-  m_pair_xi = std::move(xi_new);
-  m_pair_h = std::move(h_new);
+  m_pair_xi.assign(total, 0.0);
+  m_pair_h.assign(total, 0.0);
+  for (std::size_t p = 0; p < total; ++p) {
+    const std::uint64_t k = key(m_pair_i[p], m_pair_j[p]);
+    const auto it = std::lower_bound(history.begin(), history.end(), k,
+                                     [](const History& u, std::uint64_t v) { return u.key < v; });
+    if (it != history.end() && it->key == k) {
+      m_pair_xi[p] = it->xi;
+      m_pair_h[p] = it->h;
+    }
+  }
   finish_pairs();
 }
 
@@ -234,7 +278,6 @@ void Simulation::finish_pairs() {
                            m_scales.surface_energy * std::sqrt(2.0 * dij)};
   }
   m_pair_force.assign(pairs, Vec2{});
-  m_pair_branch.assign(pairs, Vec2{});
   m_pair_fn.assign(pairs, 0.0);
   m_pair_ft.assign(pairs, 0.0);
   m_pair_h.resize(pairs, 0.0);  // kept: the previous overlap tells a new contact
@@ -256,24 +299,20 @@ void Simulation::finish_pairs() {
   ++m_rebuilds;
 }
 
-bool Simulation::needs_rebuild() const {
-  double max_move2 = 0.0;
-  const std::size_t n = size();
-#pragma omp parallel for reduction(max : max_move2) schedule(static)
-  for (std::size_t k = 0; k < n; ++k)
-    max_move2 = std::max(max_move2, norm2(m_box.minimum_image(m_position[k] - m_reference[k])));
-  // A pair's separation changes by at most both displacements plus the image-lattice change.
-  return 2.0 * std::sqrt(max_move2) + m_lattice_drift >= m_parameters.skin;
-}
-
 std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::neighbour_pairs() const {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-  for (std::size_t p = 0; p < m_pair_i.size(); ++p) out.emplace_back(m_pair_i[p], m_pair_j[p]);
+  for (std::size_t p = 0; p < m_pair_i.size(); ++p) {
+    const std::uint32_t a = m_original[m_pair_i[p]], b = m_original[m_pair_j[p]];
+    out.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pairs() const {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  const auto position = positions();
+  const auto radius = radii();
   const Vec2 a{m_box.length(), 0.0}, b{m_box.offset(), m_box.height()};
   for (std::uint32_t i = 0; i < size(); ++i)
     for (std::uint32_t j = i + 1; j < size(); ++j) {
@@ -281,8 +320,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pai
       double best = 1e300;
       for (int u = -2; u <= 2; ++u)
         for (int v = -2; v <= 2; ++v)
-          best = std::min(best, norm2(m_position[j] - m_position[i] + double(u) * a + double(v) * b));
-      const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
+          best = std::min(best, norm2(position[j] - position[i] + double(u) * a + double(v) * b));
+      const double cutoff = radius[i] + radius[j] + m_parameters.skin;
       if (best < cutoff * cutoff) out.emplace_back(i, j);
     }
   return out;
@@ -290,168 +329,174 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pai
 
 // --- forces ----------------------------------------------------------------------------------
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool kick) {
   const std::size_t pairs = m_pair_i.size();
   const double shear_velocity = m_scales.shear_rate * m_box.height();  // of the image above
   const double dilation_rate = m_height_rate / m_box.height();
   const double dt = m_scales.dt, half_dt = 0.5 * dt;
+  const std::size_t pair_blocks = (pairs + reduction_block - 1) / reduction_block;
+  const std::size_t n = size();
+  const std::size_t grain_blocks = (n + reduction_block - 1) / reduction_block;
+  m_partial.assign(pair_blocks + grain_blocks, {0, 0, 0, 0});
   bool diverged = false;
-#pragma omp parallel for schedule(static)
-  for (std::size_t p = 0; p < pairs; ++p) {
-    const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
-    int row = 0;
-    const Vec2 dr = m_box.minimum_image(m_position[j] - m_position[i], row);
-    m_pair_branch[p] = dr;
-    const double reach = m_radius[i] + m_radius[j];
-    const double dist2 = norm2(dr);
-    const bool touching_before = m_pair_h[p] > 0;
-    if (!(dist2 < reach * reach)) {
-      m_pair_xi[p] = 0.0;  // the contact opened: its spring is forgotten
-      m_pair_force[p] = {};
-      m_pair_fn[p] = m_pair_ft[p] = m_pair_h[p] = 0.0;
-      if (!touching_before) continue;
-      // Opened during the last step: the dashpot impulse of the part of this window the
-      // contact still filled (ContactLaw::dashpot_weight). Not a contact for the output.
+  // Pair forces, in fixed blocks so that the contact stress sums the same way on any number of
+  // threads.
+#pragma omp parallel for schedule(static) reduction(|| : diverged)
+  for (std::size_t block = 0; block < pair_blocks; ++block) {
+    auto& stress = m_partial[block];
+    const std::size_t end = std::min(pairs, (block + 1) * reduction_block);
+    for (std::size_t p = block * reduction_block; p < end; ++p) {
+      const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
+      int row = 0;
+      const Vec2 dr = m_box.minimum_image_in_cell(m_position[j] - m_position[i], row);
+      const double reach = m_radius[i] + m_radius[j];
+      const double dist2 = norm2(dr);
+      const bool touching_before = m_pair_h[p] > 0;
+      if (!(dist2 < reach * reach)) {
+        if (!touching_before) {
+          if (m_pair_force[p].x != 0.0 || m_pair_force[p].y != 0.0) m_pair_force[p] = {};
+          continue;
+        }
+        m_pair_xi[p] = 0.0;  // the contact opened: its spring is forgotten
+        m_pair_fn[p] = m_pair_ft[p] = m_pair_h[p] = 0.0;
+        // Opened during the last step: the dashpot impulse of the part of this window the
+        // contact still filled (ContactLaw::dashpot_weight). Not a contact for the output.
+        const double dist = std::sqrt(dist2);
+        const Vec2 n_ij = (1.0 / dist) * dr;
+        const Vec2 dv = m_velocity[j] - m_velocity[i] +
+                        Vec2{-row * shear_velocity, dilation_rate * dr.y} +
+                        half_dt * (m_inverse_mass[j] * m_force[j] - m_inverse_mass[i] * m_force[i]);
+        const double dh_dt = -dot(dv, n_ij);
+        const double fn = ContactLaw::opened_weight(dist - reach, dh_dt, dt) *
+                          m_pair_constants[p].damping * dh_dt;
+        m_pair_force[p] = fn * n_ij;
+        stress[0] += fn * n_ij.x * dr.x; stress[1] += fn * n_ij.x * dr.y;
+        stress[2] += fn * n_ij.y * dr.x; stress[3] += fn * n_ij.y * dr.y;
+        continue;
+      }
       const double dist = std::sqrt(dist2);
-      const Vec2 n = (1.0 / dist) * dr;
-      const Vec2 dv = m_velocity[j] - m_velocity[i] +
-                      Vec2{-row * shear_velocity, dilation_rate * dr.y} +
-                      half_dt * ((1.0 / m_mass[j]) * m_force[j] - (1.0 / m_mass[i]) * m_force[i]);
-      const double dh_dt = -dot(dv, n);
-      const double fn = ContactLaw::opened_weight(dist - reach, dh_dt, dt) *
-                        m_pair_constants[p].damping * dh_dt;
-      m_pair_force[p] = fn * n;
-      continue;
-    }
-    const double dist = std::sqrt(dist2);
-    const Vec2 n = (1.0 / dist) * dr, t = perp(n);
-    const double h = reach - dist;
-    // Relative velocity of j's image: the image row moves with −row (γ̇H, 0), and the affine
-    // dilation of the cell adds (0, Ḣ/H dr_y).
-    const Vec2 dv = m_velocity[j] - m_velocity[i] +
-                    Vec2{-row * shear_velocity, dilation_rate * dr.y};
-    // The stored velocities are at t + dt/2 (velocity Verlet). The slip over the step uses them
-    // (midpoint rule); the dashpot needs dh/dt at t + dt, predicted with the last forces, or its
-    // lag of dt/2 would cost a first-order error in the restitution.
-    const Vec2 dv_end = dv + half_dt * ((1.0 / m_mass[j]) * m_force[j] - (1.0 / m_mass[i]) * m_force[i]);
-    const double dh_dt = -dot(dv_end, n);
-    const double slip = dot(dv, t) - (m_omega[i] * m_radius[i] + m_omega[j] * m_radius[j]);
-    const auto f = m_law.evaluate(m_pair_constants[p], h, dh_dt, slip * dt, dt, touching_before,
-                                  m_pair_xi[p]);
-    m_pair_force[p] = f.normal_force * n + f.tangential_force * t;
-    m_pair_fn[p] = f.normal_force;
-    m_pair_ft[p] = f.tangential_force;
-    m_pair_h[p] = h;
-    if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
-        h > 0.5 * std::min(m_radius[i], m_radius[j])) {
-#pragma omp atomic write
-      diverged = true;
+      const Vec2 n_ij = (1.0 / dist) * dr, t = perp(n_ij);
+      const double h = reach - dist;
+      // Relative velocity of j's image: the image row moves with −row (γ̇H, 0), and the affine
+      // dilation of the cell adds (0, Ḣ/H dr_y).
+      const Vec2 dv = m_velocity[j] - m_velocity[i] + Vec2{-row * shear_velocity, dilation_rate * dr.y};
+      // The stored velocities are at t + dt/2 (velocity Verlet). The slip over the step uses them
+      // (midpoint rule); the dashpot needs dh/dt at t + dt, predicted with the last forces, or
+      // its lag of dt/2 would cost a first-order error in the restitution.
+      const Vec2 dv_end = dv + half_dt * (m_inverse_mass[j] * m_force[j] - m_inverse_mass[i] * m_force[i]);
+      const double dh_dt = -dot(dv_end, n_ij);
+      const double slip = dot(dv, t) - (m_omega[i] * m_radius[i] + m_omega[j] * m_radius[j]);
+      const auto f = m_law.evaluate(m_pair_constants[p], h, dh_dt, slip * dt, dt, touching_before,
+                                    m_pair_xi[p]);
+      const Vec2 force = f.normal_force * n_ij + f.tangential_force * t;
+      m_pair_force[p] = force;
+      m_pair_fn[p] = f.normal_force;
+      m_pair_ft[p] = f.tangential_force;
+      m_pair_h[p] = h;
+      stress[0] += force.x * dr.x; stress[1] += force.x * dr.y;
+      stress[2] += force.y * dr.x; stress[3] += force.y * dr.y;
+      if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
+          h > 0.5 * std::min(m_radius[i], m_radius[j]))
+        diverged = true;
     }
   }
   if (diverged) {
     for (std::size_t p = 0; p < pairs; ++p) {
-      const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
+      const std::uint32_t i = m_original[m_pair_i[p]], j = m_original[m_pair_j[p]];
       if (!std::isfinite(m_pair_fn[p]) || !std::isfinite(m_pair_ft[p]))
         throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
                                      std::to_string(j));
-      if (m_pair_h[p] > 0.5 * std::min(m_radius[i], m_radius[j]))
+      if (m_pair_h[p] > 0.5 * std::min(m_radius[m_pair_i[p]], m_radius[m_pair_j[p]]))
         throw Divergence(m_step, "overlap " + show(m_pair_h[p]) + " between grains " +
                                      std::to_string(i) + " and " + std::to_string(j) +
                                      " exceeds half the smaller radius (time step too large?)");
     }
   }
-  const std::size_t n = size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    Vec2 f{};
-    double torque = 0.0;
-    for (std::uint32_t e = m_grain_offset[k]; e < m_grain_offset[k + 1]; ++e) {
-      const std::uint32_t tagged = m_grain_pairs[e];
-      const std::uint32_t p = tagged & 0x7FFFFFFFu;
-      // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
-      if (tagged & 0x80000000u) f += m_pair_force[p];
-      else f -= m_pair_force[p];
-      torque -= m_radius[k] * m_pair_ft[p];
-    }
-    m_force[k] = f;
-    m_torque[k] = torque;
-  }
-  // Stress: contact part Σ f ⊗ r_ij + kinetic part Σ m δv ⊗ δv, in fixed blocks.
-  const std::size_t blocks = (std::max(pairs, n) + reduction_block - 1) / reduction_block;
-  std::vector<std::array<double, 4>> partial(blocks, {0, 0, 0, 0});
+  // Per-grain sums in pair order, the closing half kick, and the kinetic stress.
   const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    auto& s = partial[b];
-    for (std::size_t p = b * reduction_block; p < std::min(pairs, (b + 1) * reduction_block); ++p) {
-      const Vec2 f = m_pair_force[p], l = m_pair_branch[p];
-      s[0] += f.x * l.x; s[1] += f.x * l.y; s[2] += f.y * l.x; s[3] += f.y * l.y;
-    }
-    for (std::size_t k = b * reduction_block; k < std::min(n, (b + 1) * reduction_block); ++k) {
+  for (std::size_t block = 0; block < grain_blocks; ++block) {
+    auto& stress = m_partial[pair_blocks + block];
+    const std::size_t end = std::min(n, (block + 1) * reduction_block);
+    for (std::size_t k = block * reduction_block; k < end; ++k) {
+      Vec2 f{};
+      double torque = 0.0;
+      for (std::uint32_t e = m_grain_offset[k]; e < m_grain_offset[k + 1]; ++e) {
+        const std::uint32_t tagged = m_grain_pairs[e];
+        const std::uint32_t p = tagged & 0x7FFFFFFFu;
+        // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
+        if (tagged & 0x80000000u) f += m_pair_force[p];
+        else f -= m_pair_force[p];
+        torque -= m_radius[k] * m_pair_ft[p];
+      }
+      m_force[k] = f;
+      m_torque[k] = torque;
+      if (kick) {
+        m_velocity[k] += (half_dt * m_inverse_mass[k]) * f;
+        m_omega[k] += half_dt * m_inverse_inertia[k] * torque;
+      }
       const Vec2 dv{m_velocity[k].x - rate * (m_position[k].y - half_height), m_velocity[k].y};
       const double m = m_mass[k];
-      s[0] += m * dv.x * dv.x; s[1] += m * dv.x * dv.y; s[2] += m * dv.y * dv.x; s[3] += m * dv.y * dv.y;
+      stress[0] += m * dv.x * dv.x; stress[1] += m * dv.x * dv.y;
+      stress[2] += m * dv.y * dv.x; stress[3] += m * dv.y * dv.y;
     }
   }
-  double total[4] = {0, 0, 0, 0};
-  for (const auto& s : partial)
-    for (int c = 0; c < 4; ++c) total[c] += s[c];
-  for (int c = 0; c < 4; ++c) m_stress[c] = total[c] / m_box.area();
+  double contact[4] = {0, 0, 0, 0}, total[4] = {0, 0, 0, 0};
+  for (std::size_t b = 0; b < m_partial.size(); ++b)
+    for (int c = 0; c < 4; ++c) {
+      total[c] += m_partial[b][c];
+      if (b < pair_blocks) contact[c] += m_partial[b][c];
+    }
+  for (int c = 0; c < 4; ++c) {
+    m_stress[c] = total[c] / m_box.area();
+    m_contact_stress[c] = contact[c] / m_box.area();
+  }
 }
 
 // --- integration -----------------------------------------------------------------------------
 
-void Simulation::drift() {
-  const double dt = m_scales.dt, rate = m_scales.shear_rate;
+bool Simulation::kick_and_drift() {
+  const double dt = m_scales.dt, half_dt = 0.5 * dt, rate = m_scales.shear_rate;
   const double old_height = m_box.height();
   // Pressure control (SPEC §3): the cell expands when over-pressured.
   double new_height = old_height;
   if (m_pressure_control && std::isfinite(m_parameters.pressure_damping)) {
     m_height_rate = (m_stress[3] - 1.0) * m_box.length() / m_parameters.pressure_damping;
     new_height = old_height + dt * m_height_rate;
-    if (!(new_height > 0))
-      throw Divergence(m_step, "cell height became " + show(new_height));
+    if (!(new_height > 0)) throw Divergence(m_step, "cell height became " + show(new_height));
   } else {
     m_height_rate = 0.0;
   }
   const double scale = new_height / old_height;
   m_box.set_height(new_height);
+  m_box.set_offset(m_box.offset() + rate * new_height * dt);
+  const Box& box = m_box;
   const std::size_t n = size();
-#pragma omp parallel for schedule(static)
+  double max_move2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_move2)
   for (std::size_t k = 0; k < n; ++k) {
-    Vec2& r = m_position[k];
     Vec2& v = m_velocity[k];
+    v += (half_dt * m_inverse_mass[k]) * m_force[k];
+    m_omega[k] += half_dt * m_inverse_inertia[k] * m_torque[k];
+    Vec2& r = m_position[k];
     // Grains follow the cell affinely in y, and the mean shear flow with them.
     const double y_old = r.y;
     r.y *= scale;
     v.x += rate * ((r.y - 0.5 * new_height) - (y_old - 0.5 * old_height));
     r += dt * v;
-  }
-  m_box.set_offset(m_box.offset() + rate * new_height * dt);
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    const Crossings c = m_box.wrap(m_position[k]);
-    m_velocity[k].x -= c.y * rate * new_height;  // Lees–Edwards velocity jump
+    const Crossings c = box.wrap(r);
+    v.x -= c.y * rate * new_height;  // Lees–Edwards velocity jump
+    int row;
+    max_move2 = std::max(max_move2, norm2(box.minimum_image_in_cell(r - m_reference[k], row)));
   }
   m_lattice_drift += std::abs(rate * new_height * dt) + std::abs(new_height - old_height);
+  // A pair's separation changes by at most both displacements plus the image-lattice change.
+  return 2.0 * std::sqrt(max_move2) + m_lattice_drift >= m_parameters.skin;
 }
 
 void Simulation::step() {
-  const double half = 0.5 * m_scales.dt;
-  const std::size_t n = size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    m_velocity[k] += (half / m_mass[k]) * m_force[k];
-    m_omega[k] += half / m_inertia[k] * m_torque[k];
-  }
-  drift();
-  if (needs_rebuild()) rebuild_pairs();
-  compute_forces();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    m_velocity[k] += (half / m_mass[k]) * m_force[k];
-    m_omega[k] += half / m_inertia[k] * m_torque[k];
-  }
+  if (kick_and_drift()) rebuild_pairs();
+  compute_forces(true);
   ++m_step;
   m_time += m_scales.dt;
   m_strain += m_scales.shear_rate * m_scales.dt;
@@ -465,15 +510,24 @@ Frame Simulation::frame() const {
   f.time = m_time;
   f.strain = m_strain;
   f.box = m_box;
-  f.position = m_position;
-  f.velocity = m_velocity;
-  f.angular_velocity = m_omega;
-  f.radius = m_radius;
-  f.mass = m_mass;
-  f.id = m_id;
+  f.position = original_order(m_position);
+  f.velocity = original_order(m_velocity);
+  f.angular_velocity = original_order(m_omega);
+  f.radius = original_order(m_radius);
+  f.mass = original_order(m_mass);
+  f.id = original_order(m_id);
+  // Contacts in original indices, i < j, sorted. Swapping i and j flips n and t together, so
+  // f_n and the tangential component keep their values.
+  struct Row { std::uint32_t i, j; std::size_t p; };
+  std::vector<Row> rows;
   for (std::size_t p = 0; p < m_pair_i.size(); ++p)
-    if (m_pair_h[p] > 0)
-      f.contacts.push_back(m_pair_i[p], m_pair_j[p], m_pair_fn[p], m_pair_ft[p], m_pair_h[p]);
+    if (m_pair_h[p] > 0) {
+      const std::uint32_t a = m_original[m_pair_i[p]], b = m_original[m_pair_j[p]];
+      rows.push_back({std::min(a, b), std::max(a, b), p});
+    }
+  std::sort(rows.begin(), rows.end(), [](const Row& u, const Row& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
+  f.contacts.reserve(rows.size());
+  for (const Row& r : rows) f.contacts.push_back(r.i, r.j, m_pair_fn[r.p], m_pair_ft[r.p], m_pair_h[r.p]);
   return f;
 }
 
@@ -482,7 +536,7 @@ Observables Simulation::observe() const {
   o.step = m_step;
   o.time = m_time;
   o.strain = m_strain;
-  // Kinetic part with the full-step velocities (the stored σ used half-step ones).
+  // Kinetic part recomputed in this order; the contact part is the last force evaluation's.
   const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
   double kinetic[4] = {0, 0, 0, 0}, grain_area = 0.0, energy = 0.0;
   for (std::size_t k = 0; k < size(); ++k) {
@@ -493,14 +547,10 @@ Observables Simulation::observe() const {
     energy += 0.5 * m * norm2(dv);
     grain_area += pi * m_radius[k] * m_radius[k];
   }
-  double contact[4] = {0, 0, 0, 0};
   std::size_t contacts = 0;
-  for (std::size_t p = 0; p < m_pair_i.size(); ++p) {
-    const Vec2 f = m_pair_force[p], l = m_pair_branch[p];
-    contact[0] += f.x * l.x; contact[1] += f.x * l.y; contact[2] += f.y * l.x; contact[3] += f.y * l.y;
+  for (std::size_t p = 0; p < m_pair_i.size(); ++p)
     if (m_pair_h[p] > 0) ++contacts;
-  }
-  for (int c = 0; c < 4; ++c) o.stress[c] = (contact[c] + kinetic[c]) / m_box.area();
+  for (int c = 0; c < 4; ++c) o.stress[c] = m_contact_stress[c] + kinetic[c] / m_box.area();
   o.pressure = o.stress[3];
   o.solid_fraction = grain_area / m_box.area();
   o.height = m_box.height();
@@ -574,9 +624,11 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
     out.put(m_box.length()); out.put(m_box.height()); out.put(m_box.offset());
     out.put(m_position); out.put(m_velocity); out.put(m_force);
     out.put(m_omega); out.put(m_torque); out.put(m_radius); out.put(m_mass); out.put(m_id);
+    out.put(m_original);
     out.put(m_pair_i); out.put(m_pair_j); out.put(m_pair_xi); out.put(m_pair_h);
     out.put(m_reference); out.put(m_lattice_drift);
     out.put(std::vector<double>(m_stress, m_stress + 4));
+    out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
     out.put(extra);
     file.flush();
     if (!file) throw InputError("cannot write checkpoint " + temp);
@@ -610,14 +662,16 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.m_box = Box(length, height, offset);
   in.get(s.m_position); in.get(s.m_velocity); in.get(s.m_force);
   in.get(s.m_omega); in.get(s.m_torque); in.get(s.m_radius); in.get(s.m_mass); in.get(s.m_id);
+  in.get(s.m_original);
   std::vector<std::uint32_t> pair_i, pair_j;
   std::vector<double> pair_xi, pair_h;
   in.get(pair_i); in.get(pair_j); in.get(pair_xi); in.get(pair_h);
   std::vector<Vec2> reference;
   double drift;
   in.get(reference); in.get(drift);
-  std::vector<double> stress;
+  std::vector<double> stress, contact_stress;
   in.get(stress);
+  in.get(contact_stress);
   in.get(extra);
   auto forces = s.m_force;
   auto torques = s.m_torque;
@@ -633,7 +687,9 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.finish_pairs();
   s.m_reference = std::move(reference);
   s.m_lattice_drift = drift;
+  if (stress.size() != 4 || contact_stress.size() != 4) throw InputError(path + ": corrupt checkpoint");
   std::copy(stress.begin(), stress.end(), s.m_stress);
+  std::copy(contact_stress.begin(), contact_stress.end(), s.m_contact_stress);
   return s;
 }
 

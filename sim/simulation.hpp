@@ -2,6 +2,7 @@
 // rate (SPEC §3), integrated with velocity Verlet.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -62,21 +63,15 @@ class Simulation {
   void save_checkpoint(const std::string& path, const std::vector<std::int64_t>& extra) const;
   static Simulation load_checkpoint(const std::string& path, std::vector<std::int64_t>& extra);
 
-  // Read access for tests and benchmarks.
-  const std::vector<Vec2>& positions() const { return m_position; }
-  const std::vector<Vec2>& velocities() const { return m_velocity; }
-  const std::vector<Vec2>& forces() const { return m_force; }
-  const std::vector<double>& torques() const { return m_torque; }
-  const std::vector<double>& radii() const { return m_radius; }
-  const std::vector<double>& masses() const { return m_mass; }
-  std::vector<Vec2>& mutable_positions() { return m_position; }
-  std::vector<Vec2>& mutable_velocities() { return m_velocity; }
-  std::vector<double>& mutable_angular_velocities() { return m_omega; }
-  /// Recomputes forces (after a test moved grains).
-  void refresh() { rebuild_pairs(); compute_forces(); }
-  /// Neighbour pairs (i < j) currently in the Verlet list.
+  // Read access for tests and benchmarks, in the grains' original order (frame order).
+  std::vector<Vec2> positions() const { return original_order(m_position); }
+  std::vector<Vec2> velocities() const { return original_order(m_velocity); }
+  std::vector<Vec2> forces() const { return original_order(m_force); }
+  std::vector<double> radii() const { return original_order(m_radius); }
+  std::vector<double> masses() const { return original_order(m_mass); }
+  /// Neighbour pairs (i < j, original indices, sorted) currently in the Verlet list.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> neighbour_pairs() const;
-  /// All pairs closer than r_i + r_j + skin, by brute force over every pair.
+  /// All pairs closer than r_i + r_j + skin, by brute force over every pair (original indices).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs() const;
   std::size_t rebuild_count() const { return m_rebuilds; }
 
@@ -84,12 +79,23 @@ class Simulation {
   Simulation() = default;
   void initialise_derived();
   void random_start();
+  template <class T>
+  std::vector<T> original_order(const std::vector<T>& internal) const {
+    std::vector<T> out(internal.size());
+    for (std::size_t k = 0; k < internal.size(); ++k) out[m_original[k]] = internal[k];
+    return out;
+  }
+  /// Reorders every per-grain array so that grains sharing a cell are neighbours in memory.
+  void sort_spatially(const std::vector<std::uint32_t>& order);
   void rebuild_pairs();
   /// Derives pair constants, result arrays and per-grain lists from m_pair_i/j/xi.
   void finish_pairs();
-  bool needs_rebuild() const;
-  void compute_forces();
-  void drift();
+  /// Pair forces, per-grain sums and stress; with `kick`, also the closing half kick of
+  /// velocity Verlet (so the kinetic stress uses the full-step velocities).
+  void compute_forces(bool kick);
+  /// Opening half kick, pressure control, drift, Lees–Edwards wrap; returns whether the
+  /// Verlet list must be rebuilt.
+  bool kick_and_drift();
 
   SimParameters m_parameters;
   ContactScales m_scales{};
@@ -101,9 +107,11 @@ class Simulation {
   double m_strain = 0.0;
   double m_height_rate = 0.0;  ///< dH/dt of the last step
 
+  // Per-grain arrays in internal (spatially sorted) order; m_original maps back.
   std::vector<Vec2> m_position, m_velocity, m_force;
-  std::vector<double> m_omega, m_torque, m_radius, m_mass, m_inertia;
+  std::vector<double> m_omega, m_torque, m_radius, m_mass, m_inverse_mass, m_inverse_inertia;
   std::vector<std::int64_t> m_id;
+  std::vector<std::uint32_t> m_original;
 
   // Verlet list: pairs i < j in (i, j) order, with their tangential spring and constants.
   std::vector<std::uint32_t> m_pair_i, m_pair_j;
@@ -111,8 +119,8 @@ class Simulation {
   std::vector<PairConstants> m_pair_constants;
   // Per-pair results of the last force evaluation.
   std::vector<Vec2> m_pair_force;       ///< on j from i
-  std::vector<Vec2> m_pair_branch;      ///< r_ij
   std::vector<double> m_pair_fn, m_pair_ft, m_pair_h;
+  std::vector<std::array<double, 4>> m_partial;  ///< fixed-block stress sums
   // Pairs of each grain, CSR, each entry a pair index tagged with whether the grain is j.
   std::vector<std::uint32_t> m_grain_offset, m_grain_pairs;
   // Rebuild bookkeeping.
@@ -121,6 +129,7 @@ class Simulation {
   std::size_t m_rebuilds = 0;
 
   double m_stress[4] = {0, 0, 0, 0};
+  double m_contact_stress[4] = {0, 0, 0, 0};
 };
 
 }  // namespace gs::sim

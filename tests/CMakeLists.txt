@@ -4,7 +4,9 @@ include(GoogleTest)
 function(gs_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${GS_TEST_LIBS})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label}
+  # Passive OpenMP waits: ctest -j2 runs two multi-threaded tests on two cores, and spinning
+  # threads would then starve each other.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -19,7 +21,8 @@ gs_test(test_sim unit test_sim.cpp)
 
 add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
-set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 300)
+set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 600
+                     ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
 set(GS_TEST_LIBS gs_analysis)
 gs_test(test_tessellation unit test_tessellation.cpp)
