@@ -33,7 +33,7 @@ void Box::set_height(double height) {
   m_height = height;
 }
 
-Crossings Box::wrap(Vec2& r) const {
+Crossings Box::wrap_slow(Vec2& r) const {
   Crossings c;
   const double ny = std::floor(r.y / m_height);
   if (ny != 0.0) {

@@ -40,7 +40,10 @@ class Box {
   void set_height(double height);
 
   /// Moves r into the primary cell in place, y first (shifting x by −δ per top crossing).
-  Crossings wrap(Vec2& r) const;
+  Crossings wrap(Vec2& r) const {
+    if (r.y >= 0 && r.y < m_height && r.x >= 0 && r.x < m_length) return {};  // the common case
+    return wrap_slow(r);
+  }
   /// Shortest lattice-equivalent separation: y reduced first, then x (with the δ shift).
   Vec2 minimum_image(Vec2 dr) const;
   /// Minimum image that also returns the number of b-vectors subtracted (the image row).
@@ -75,6 +78,7 @@ class Box {
   }
 
  private:
+  Crossings wrap_slow(Vec2& r) const;
   double m_length;
   double m_height;
   double m_offset;

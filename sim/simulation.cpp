@@ -21,7 +21,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 /// Fixed block length of reductions: sums do not depend on the thread count.
-constexpr std::size_t reduction_block = 4096;
+constexpr std::size_t reduction_block = 512;
 
 }  // namespace
 
@@ -76,6 +76,9 @@ void Simulation::initialise_derived() {
            m_parameters.friction};
   const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
   const double reach = 2.0 * max_radius + m_parameters.skin;
+  // Shear margin of the pairs across the Lees–Edwards boundary: 5 % of H (at least one
+  // diameter) lists about 5 % more pairs and cuts shear-driven rebuilds about tenfold.
+  m_shear_margin = std::min(std::max(1.0, 0.05 * m_box.height()), 0.25 * m_box.length());
   if (!(3.0 * reach <= m_box.length()) || !(3.0 * reach <= m_box.height()))
     throw UsageError("the cell " + show(m_box.length()) + " x " + show(m_box.height()) +
                      " is too small for the neighbour search (needs 3 (d_max + skin) = " +
@@ -210,47 +213,61 @@ void Simulation::rebuild_pairs() {
     for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) cell_of[k] = static_cast<std::uint32_t>(c);
 
   // Candidates j > i from the three rows around i; across the top (bottom) boundary the row of
-  // images is shifted by +δ (−δ), so the x range of cells to visit moves with it.
-  std::vector<std::vector<std::uint32_t>> found(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 ri = m_position[i];
-    const int cy = static_cast<int>(cell_of[i]) / nx;
-    auto& mine = found[i];
-    for (int dy = -1; dy <= 1; ++dy) {
-      int row = cy + dy;
-      double shift = 0.0;
-      if (row == ny) { row = 0; shift = m_box.offset(); }
-      if (row == -1) { row = ny - 1; shift = -m_box.offset(); }
-      // Image x = x_j + shift must lie within reach of x_i.
-      const int first = static_cast<int>(std::floor((ri.x - shift - reach) / wx));
-      const int last = static_cast<int>(std::floor((ri.x - shift + reach) / wx));
-      for (int c = first; c <= last && c < first + nx; ++c) {
-        const int cx = ((c % nx) + nx) % nx;
-        const std::size_t bin = static_cast<std::size_t>(row * nx + cx);
-        for (std::uint32_t j = cell_start[bin]; j < cell_start[bin + 1]; ++j) {
-          if (j <= i) continue;
-          const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
-          int image_row;
-          if (norm2(m_box.minimum_image_in_cell(m_position[j] - ri, image_row)) < cutoff * cutoff)
-            mine.push_back(j);
+  // images is shifted by +δ (−δ), so the x range of cells to visit moves with it. Pairs across
+  // that boundary also move apart by the change of δ, which the displacements do not see; they
+  // are listed within a window widened by m_shear_margin along x, so that shear alone forces a
+  // rebuild only once δ has moved by skin + margin (see kick_and_drift).
+  const double margin = m_shear_margin;
+  const std::size_t chunk = 1024, chunks = (n + chunk - 1) / chunk;
+  std::vector<std::vector<std::uint32_t>> chunk_i(chunks), chunk_j(chunks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t c0 = 0; c0 < chunks; ++c0) {
+    std::vector<std::uint32_t> mine;
+    for (std::size_t i = c0 * chunk; i < std::min(n, (c0 + 1) * chunk); ++i) {
+      const Vec2 ri = m_position[i];
+      const int cy = static_cast<int>(cell_of[i]) / nx;
+      mine.clear();
+      for (int dy = -1; dy <= 1; ++dy) {
+        int row = cy + dy;
+        double shift = 0.0;
+        if (row == ny) { row = 0; shift = m_box.offset(); }
+        if (row == -1) { row = ny - 1; shift = -m_box.offset(); }
+        const bool across = row != cy + dy;
+        const double widen = across ? margin : 0.0;
+        // Image x = x_j + shift must lie within reach (+ margin across) of x_i.
+        const int first = static_cast<int>(std::floor((ri.x - shift - reach - widen) / wx));
+        const int last = static_cast<int>(std::floor((ri.x - shift + reach + widen) / wx));
+        for (int c = first; c <= last && c < first + nx; ++c) {
+          const int cx = ((c % nx) + nx) % nx;
+          const std::size_t bin = static_cast<std::size_t>(row * nx + cx);
+          for (std::uint32_t j = cell_start[bin]; j < cell_start[bin + 1]; ++j) {
+            if (j <= i) continue;
+            const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
+            int image_row;
+            Vec2 d = m_box.minimum_image_in_cell(m_position[j] - ri, image_row);
+            if (image_row != 0) d.x = std::max(0.0, std::abs(d.x) - margin);
+            if (norm2(d) < cutoff * cutoff) mine.push_back(j);
+          }
         }
       }
+      std::sort(mine.begin(), mine.end());
+      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+      for (std::uint32_t j : mine) {
+        chunk_i[c0].push_back(static_cast<std::uint32_t>(i));
+        chunk_j[c0].push_back(j);
+      }
     }
-    std::sort(mine.begin(), mine.end());
-    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
   }
   std::size_t total = 0;
-  for (const auto& f : found) total += f.size();
+  for (const auto& c : chunk_i) total += c.size();
   m_pair_i.clear();
   m_pair_j.clear();
   m_pair_i.reserve(total);
   m_pair_j.reserve(total);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t j : found[i]) {
-      m_pair_i.push_back(static_cast<std::uint32_t>(i));
-      m_pair_j.push_back(j);
-    }
+  for (std::size_t c0 = 0; c0 < chunks; ++c0) {
+    m_pair_i.insert(m_pair_i.end(), chunk_i[c0].begin(), chunk_i[c0].end());
+    m_pair_j.insert(m_pair_j.end(), chunk_j[c0].begin(), chunk_j[c0].end());
+  }
   m_pair_xi.assign(total, 0.0);
   m_pair_h.assign(total, 0.0);
   for (std::size_t p = 0; p < total; ++p) {
@@ -296,6 +313,7 @@ void Simulation::finish_pairs() {
   }
   m_reference = m_position;
   m_lattice_drift = 0.0;
+  m_shear_drift = 0.0;
   ++m_rebuilds;
 }
 
@@ -316,11 +334,15 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pai
   const Vec2 a{m_box.length(), 0.0}, b{m_box.offset(), m_box.height()};
   for (std::uint32_t i = 0; i < size(); ++i)
     for (std::uint32_t j = i + 1; j < size(); ++j) {
-      // Search the images explicitly rather than trusting the minimum image.
+      // Search the images explicitly rather than trusting the minimum image; images in the
+      // rows above and below count within the x-widened window of the shear margin.
       double best = 1e300;
       for (int u = -2; u <= 2; ++u)
-        for (int v = -2; v <= 2; ++v)
-          best = std::min(best, norm2(position[j] - position[i] + double(u) * a + double(v) * b));
+        for (int v = -2; v <= 2; ++v) {
+          Vec2 d = position[j] - position[i] + double(u) * a + double(v) * b;
+          if (v != 0) d.x = std::max(0.0, std::abs(d.x) - m_shear_margin);
+          best = std::min(best, norm2(d));
+        }
       const double cutoff = radius[i] + radius[j] + m_parameters.skin;
       if (best < cutoff * cutoff) out.emplace_back(i, j);
     }
@@ -489,9 +511,12 @@ bool Simulation::kick_and_drift() {
     int row;
     max_move2 = std::max(max_move2, norm2(box.minimum_image_in_cell(r - m_reference[k], row)));
   }
-  m_lattice_drift += std::abs(rate * new_height * dt) + std::abs(new_height - old_height);
-  // A pair's separation changes by at most both displacements plus the image-lattice change.
-  return 2.0 * std::sqrt(max_move2) + m_lattice_drift >= m_parameters.skin;
+  m_shear_drift += std::abs(rate * new_height * dt);
+  m_lattice_drift += std::abs(new_height - old_height);
+  // A pair's separation changes by at most both displacements plus, across the boundary, the
+  // change of the image lattice b = (δ, H); δ is allowed the extra shear margin.
+  const double moved = 2.0 * std::sqrt(max_move2) + m_lattice_drift;
+  return moved >= m_parameters.skin || moved + m_shear_drift >= m_parameters.skin + m_shear_margin;
 }
 
 void Simulation::step() {
@@ -626,7 +651,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
     out.put(m_omega); out.put(m_torque); out.put(m_radius); out.put(m_mass); out.put(m_id);
     out.put(m_original);
     out.put(m_pair_i); out.put(m_pair_j); out.put(m_pair_xi); out.put(m_pair_h);
-    out.put(m_reference); out.put(m_lattice_drift);
+    out.put(m_reference); out.put(m_lattice_drift); out.put(m_shear_drift);
     out.put(std::vector<double>(m_stress, m_stress + 4));
     out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
     out.put(extra);
@@ -667,8 +692,8 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   std::vector<double> pair_xi, pair_h;
   in.get(pair_i); in.get(pair_j); in.get(pair_xi); in.get(pair_h);
   std::vector<Vec2> reference;
-  double drift;
-  in.get(reference); in.get(drift);
+  double drift, shear_drift;
+  in.get(reference); in.get(drift); in.get(shear_drift);
   std::vector<double> stress, contact_stress;
   in.get(stress);
   in.get(contact_stress);
@@ -687,6 +712,7 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.finish_pairs();
   s.m_reference = std::move(reference);
   s.m_lattice_drift = drift;
+  s.m_shear_drift = shear_drift;
   if (stress.size() != 4 || contact_stress.size() != 4) throw InputError(path + ": corrupt checkpoint");
   std::copy(stress.begin(), stress.end(), s.m_stress);
   std::copy(contact_stress.begin(), contact_stress.end(), s.m_contact_stress);
