@@ -306,10 +306,10 @@ int laws(int argc, char** argv) {
 int tessellate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, output;
-  double margin = 3.0;
+  double margin = 0.0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "output,o", po::value(&output), "write the frames with nu_i (stream, '-' = stdout, or *.h5)")(
-      "margin", po::value(&margin), "image margin around the cell, in d")("json", "print JSON");
+      "margin", po::value(&margin), "image margin around the cell, in d (0: automatic, widened until verified)")("json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
@@ -360,7 +360,7 @@ int tessellate(int argc, char** argv) {
                      .number("mean_local_solid_fraction", mean_nu)
                      .number("min_local_solid_fraction", min_nu)
                      .number("max_local_solid_fraction", max_nu)
-                     .number("margin", margin)
+                     .number("margin", margin > 0 ? margin : tessellation.used_margin())
                      .str()
               << "\n";
   } else {
@@ -376,13 +376,13 @@ int tessellate(int argc, char** argv) {
 int correlate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, method = "fft";
-  double spacing = 0.25, max_radius = 10.0, fit_min = 1.5, margin = 3.0;
+  double spacing = 0.25, max_radius = 10.0, fit_min = 1.5, margin = 0.0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "spacing", po::value(&spacing), "grid spacing in d (default d/4)")(
       "max-radius", po::value(&max_radius), "largest R of F(R), in d")(
       "fit-min", po::value(&fit_min), "smallest R of the exponential fit (beyond the peak near d)")(
       "method", po::value(&method), "fft (default) or direct (real-space reference)")(
-      "margin", po::value(&margin), "tessellation image margin, in d")("json", "print JSON");
+      "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")("json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;

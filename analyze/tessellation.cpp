@@ -4,7 +4,10 @@
 #include <CGAL/Regular_triangulation_2.h>
 #include <CGAL/Regular_triangulation_vertex_base_2.h>
 #include <CGAL/Triangulation_data_structure_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 
 #include <cmath>
 #include <numbers>
@@ -18,13 +21,30 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<std::uint32_t, Kernel,
                                                                CGAL::Regular_triangulation_vertex_base_2<Kernel>>;
-using FaceBase = CGAL::Regular_triangulation_face_base_2<Kernel>;
+/// Each face keeps its power vertex (the dual, computed once) and whether it was verified.
+struct FaceData {
+  double x = 0.0, y = 0.0;
+  double need = -1.0;  ///< margin this cell vertex needs; < 0 until computed
+};
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceData, Kernel,
+                                                           CGAL::Regular_triangulation_face_base_2<Kernel>>;
 using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using Regular = CGAL::Regular_triangulation_2<Kernel, Tds>;
 using Point = Kernel::Point_2;
 using Weighted = Kernel::Weighted_point_2;
 
 constexpr std::uint32_t image_flag = 0x80000000u;
+
+/// Reads the bare point of entry k, for CGAL's spatial sort of indices.
+struct Weighted_map {
+  using key_type = std::size_t;
+  using value_type = Point;
+  using reference = const Point&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<std::pair<Kernel::Weighted_point_2, std::uint32_t>>* points;
+  explicit Weighted_map(const std::vector<std::pair<Kernel::Weighted_point_2, std::uint32_t>>& p) : points(&p) {}
+  friend reference get(const Weighted_map& m, std::size_t k) { return (*m.points)[k].first.point(); }
+};
 
 double polygon_area(const std::vector<Vec2>& p) {
   double twice = 0.0;
@@ -36,19 +56,50 @@ double polygon_area(const std::vector<Vec2>& p) {
 
 struct RadicalTessellation::Impl {
   Regular triangulation;
+  Regular::Vertex_handle hint;  ///< start of the next locate walk: grid queries are local
 };
 
 RadicalTessellation::RadicalTessellation(double margin) : m_impl(std::make_unique<Impl>()), m_margin(margin) {
-  if (!(margin > 0)) throw UsageError("tessellation margin must be > 0; got " + show(margin));
+  if (!(margin >= 0) || !std::isfinite(margin))
+    throw UsageError("tessellation margin must be >= 0 (0: automatic); got " + show(margin));
 }
 RadicalTessellation::~RadicalTessellation() = default;
 RadicalTessellation::RadicalTessellation(RadicalTessellation&&) noexcept = default;
 RadicalTessellation& RadicalTessellation::operator=(RadicalTessellation&&) noexcept = default;
 
+
 void RadicalTessellation::compute(const Frame& frame) {
   frame.validate();
+  if (m_margin > 0) {
+    const double needed = attempt(frame, m_margin);
+    if (needed > m_margin)
+      throw InputError("tessellation margin " + show(m_margin) + " too small to verify every cell " +
+                       "of the frame at step " + std::to_string(frame.step) + " (needs " +
+                       show(needed) + "); raise --margin or use 0 (automatic)");
+    return;
+  }
+  // Automatic: start from the margin that served the previous frame (frames of a run are
+  // alike, so one insertion usually suffices) and widen to what the failed cells asked for.
+  const double limit = 0.5 * std::min(frame.box.length(), frame.box.height());
+  double margin = m_auto_margin;
+  for (int tries = 0;; ++tries) {
+    margin = std::min(margin, limit);
+    const double needed = attempt(frame, margin);
+    if (needed <= margin) {
+      m_auto_margin = margin;
+      return;
+    }
+    if (margin >= limit || tries > 8)
+      throw InputError("frame at step " + std::to_string(frame.step) + ": cannot verify the " +
+                       "tessellation within half the cell (needs margin " + show(needed) + ")");
+    margin = std::max(1.1 * needed, 1.5 * margin);
+  }
+}
+
+double RadicalTessellation::attempt(const Frame& frame, double margin) {
   const Box& box = frame.box;
-  const double length = box.length(), height = box.height(), m = m_margin;
+  const double length = box.length(), height = box.height(), m = margin;
+  m_used_margin = margin;
   const std::size_t n = frame.size();
   std::vector<std::pair<Weighted, std::uint32_t>> points;
   points.reserve(n + n / 2);
@@ -72,12 +123,26 @@ void RadicalTessellation::compute(const Frame& frame) {
   }
   Regular& rt = m_impl->triangulation;
   rt.clear();
-  rt.insert(points.begin(), points.end());
+  m_impl->hint = Regular::Vertex_handle();
+  // Spatially sorted insertion, each point starting its walk from the previous one.
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  using Traits = CGAL::Spatial_sort_traits_adapter_2<Kernel, Weighted_map>;
+  CGAL::spatial_sort(order.begin(), order.end(), Traits(Weighted_map(points)));
+  Regular::Face_handle hint;
+  for (std::size_t k : order) {
+    const auto v = rt.insert(points[k].first, hint);
+    if (v != Regular::Vertex_handle()) {
+      v->info() = points[k].second;
+      hint = v->face();
+    }
+  }
 
   m_areas.assign(n, 0.0);
   m_solid_fractions.assign(n, 0.0);
   std::vector<bool> seen(n, false);
   std::vector<Vec2> polygon;
+  double needed = 0.0;  // the margin that every cell's verification asks for
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
     if (v->info() & image_flag) continue;
     const std::uint32_t k = v->info();
@@ -85,26 +150,30 @@ void RadicalTessellation::compute(const Frame& frame) {
     polygon.clear();
     auto face = rt.incident_faces(v), done = face;
     do {
-      if (rt.is_infinite(face))
-        throw InputError("tessellation margin " + show(m) + " too small: grain " + std::to_string(k) +
-                         " touches the hull of the inserted points");
-      const Point c = rt.dual(face);
-      const Vec2 centre{c.x(), c.y()};
-      // Power radius of the face's orthogonal circle, from the vertex v.
-      const Vec2 p{v->point().point().x(), v->point().point().y()};
-      const double reach = std::sqrt(std::max(0.0, norm2(centre - p) - v->point().weight()) +
-                                     max_radius * max_radius);
-      if (centre.x - reach < -m || centre.x + reach > length + m || centre.y - reach < -m ||
-          centre.y + reach > height + m)
-        throw InputError("tessellation margin " + show(m) + " too small to verify the cell of grain " +
-                         std::to_string(k) + " (needs about " +
-                         show(std::max({-(centre.x - reach), centre.x + reach - length,
-                                        -(centre.y - reach), centre.y + reach - height})) +
-                         "); raise --margin");
-      polygon.push_back(centre);
+      if (rt.is_infinite(face)) {
+        needed = std::max(needed, 2.0 * m);  // the cell reaches the hull: much too narrow
+        continue;
+      }
+      FaceData& data = face->info();
+      if (data.need < 0) {
+        const Point c = rt.dual(face);
+        const Vec2 centre{c.x(), c.y()};
+        // A point missing from the copies changes this cell vertex only if its power distance
+        // to the centre is below ρ², ρ the power radius of the face's orthogonal circle; with
+        // weights ≤ r_max² that needs it within sqrt(ρ² + r_max²) of the centre.
+        const Vec2 p{v->point().point().x(), v->point().point().y()};
+        const double reach = std::sqrt(std::max(0.0, norm2(centre - p) - v->point().weight()) +
+                                       max_radius * max_radius);
+        data = {centre.x, centre.y,
+                std::max({-(centre.x - reach), centre.x + reach - length, -(centre.y - reach),
+                          centre.y + reach - height, 0.0})};
+      }
+      needed = std::max(needed, data.need);
+      polygon.push_back({data.x, data.y});
     } while (++face != done);
-    m_areas[k] = polygon_area(polygon);
+    m_areas[k] = polygon.size() >= 3 ? polygon_area(polygon) : 0.0;
   }
+  if (needed > m) return needed;
   m_hidden = 0;
   double total = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -119,10 +188,39 @@ void RadicalTessellation::compute(const Frame& frame) {
   if (!(m_area_error < 1e-10))
     throw InputError("frame at step " + std::to_string(frame.step) + ": power-cell areas sum to " +
                      show(total) + ", not L H = " + show(box.area()));
+  return needed;
 }
 
 std::size_t RadicalTessellation::locate(Vec2 r) const {
-  const auto v = m_impl->triangulation.nearest_power_vertex(Point(r.x, r.y));
+  // Greedy descent of the power distance over the regular triangulation, from the last answer.
+  // It reaches the minimum: a power cell is the intersection of the half-planes of its
+  // triangulation neighbours, so a point outside the cell of v has a neighbour of v with a
+  // smaller power distance.
+  Impl& impl = *m_impl;
+  const Regular& rt = impl.triangulation;
+  auto power = [&](Regular::Vertex_handle v) {
+    const auto& w = v->point();
+    const double dx = w.point().x() - r.x, dy = w.point().y() - r.y;
+    return dx * dx + dy * dy - w.weight();
+  };
+  Regular::Vertex_handle v = impl.hint;
+  if (v == Regular::Vertex_handle()) v = rt.finite_vertices_begin();
+  double best = power(v);
+  for (bool improved = true; improved;) {
+    improved = false;
+    auto u = rt.incident_vertices(v), done = u;
+    do {
+      if (rt.is_infinite(u)) continue;
+      const double d = power(u);
+      if (d < best) {
+        best = d;
+        v = u;
+        improved = true;
+        break;
+      }
+    } while (++u != done);
+  }
+  impl.hint = v;
   return v->info() & ~image_flag;
 }
 

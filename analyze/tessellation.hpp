@@ -22,8 +22,11 @@ namespace gs::analyze {
 /// and solid fraction 0, and is counted in hidden_count().
 class RadicalTessellation {
  public:
-  /// Throws UsageError unless margin > 0.
-  explicit RadicalTessellation(double margin = 3.0);
+  /// margin 0 (the default) is automatic: it starts from the previous frame's margin (1.5 d at
+  /// first) and widens to what the unverified cells need. A given
+  /// margin > 0 is used as is, and a cell it cannot verify is an error. Throws UsageError for a
+  /// negative or non-finite margin.
+  explicit RadicalTessellation(double margin = 0.0);
   ~RadicalTessellation();
   RadicalTessellation(RadicalTessellation&&) noexcept;
   RadicalTessellation& operator=(RadicalTessellation&&) noexcept;
@@ -37,15 +40,22 @@ class RadicalTessellation {
   const std::vector<double>& solid_fractions() const { return m_solid_fractions; }
   std::size_t hidden_count() const { return m_hidden; }
   std::size_t image_count() const { return m_images; }
+  /// The margin of the last compute() (the final one in automatic mode).
+  double used_margin() const { return m_used_margin; }
   /// Relative error of Σ A_i against L H.
   double area_error() const { return m_area_error; }
   /// Index of the grain whose power cell contains r (r in the primary cell).
   std::size_t locate(Vec2 r) const;
 
  private:
+  /// Tessellates with the given margin; returns the margin the verification needs (≤ margin
+  /// when every cell is verified, and only then are the results complete).
+  double attempt(const Frame& frame, double margin);
   struct Impl;
   std::unique_ptr<Impl> m_impl;
   double m_margin;
+  double m_used_margin = 0.0;
+  double m_auto_margin = 1.5;
   std::vector<double> m_areas, m_solid_fractions;
   std::size_t m_hidden = 0, m_images = 0;
   double m_area_error = 0.0;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <numeric>
+#include <random>
 
 #include "error.hpp"
 #include "fixtures.hpp"
@@ -104,5 +105,27 @@ TEST(Tessellation, TooSmallMarginIsReportedNotWrong) {
   const Frame f = test::deposit(100, Box(12.0, 12.0, 2.0), 0.3, 2);  // dilute: big cells
   RadicalTessellation t(0.05);
   EXPECT_THROW(t.compute(f), InputError);
-  EXPECT_THROW(RadicalTessellation(0.0), UsageError);
+  EXPECT_THROW(RadicalTessellation(-1.0), UsageError);
+  RadicalTessellation automatic;  // widens the margin until every cell verifies
+  automatic.compute(f);
+  EXPECT_GT(automatic.used_margin(), 0.05);
+  EXPECT_LT(automatic.area_error(), 1e-10);
+}
+
+TEST(Tessellation, LocateFindsTheCellOfSmallestPowerDistance) {
+  const Frame f = test::deposit(120, Box(12.0, 11.0, 2.7), 0.5, 12);
+  RadicalTessellation t;
+  t.compute(f);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec2 r{u(rng) * 12.0, u(rng) * 11.0};
+    double best = 1e300;
+    std::size_t owner = 0;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      const double d = norm2(f.box.minimum_image(f.position[k] - r)) - f.radius[k] * f.radius[k];
+      if (d < best) { best = d; owner = k; }
+    }
+    EXPECT_EQ(t.locate(r), owner) << trial;
+  }
 }

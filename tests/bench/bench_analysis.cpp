@@ -5,7 +5,11 @@
 #include <CGAL/Regular_triangulation_2.h>
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <random>
+
+#include "archive.hpp"
 
 #include "correlation.hpp"
 #include "persistence.hpp"
@@ -16,15 +20,23 @@ namespace {
 
 using namespace gs;
 
-/// A random contact-free configuration of n grains at ν = 0.5 (gs-sim's start).
+/// A dense sheared configuration of n grains: the last frame of $GS_BENCH_FRAMES/prep<n>.h5
+/// (written by tests/bench/sim_bench.sh) when present, else gs-sim's random start at ν = 0.5.
 const Frame& configuration(std::int64_t n) {
   static std::map<std::int64_t, Frame> cache;
   auto it = cache.find(n);
   if (it == cache.end()) {
-    sim::SimParameters p;
-    p.grains = n;
-    p.initial_solid_fraction = 0.5;
-    it = cache.emplace(n, sim::Simulation(p).frame()).first;
+    const char* dir = std::getenv("GS_BENCH_FRAMES");
+    const std::string path = std::string(dir ? dir : "") + "/prep" + std::to_string(n) + ".h5";
+    if (dir && std::filesystem::exists(path)) {
+      ArchiveReader reader(path);
+      it = cache.emplace(n, reader.read_frame(reader.frame_count() - 1)).first;
+    } else {
+      sim::SimParameters p;
+      p.grains = n;
+      p.initial_solid_fraction = 0.5;
+      it = cache.emplace(n, sim::Simulation(p).frame()).first;
+    }
   }
   return it->second;
 }
