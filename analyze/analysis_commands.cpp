@@ -376,11 +376,11 @@ int tessellate(int argc, char** argv) {
 int correlate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, method = "fft";
-  double spacing = 0.25, max_radius = 10.0, fit_min = 1.5, margin = 0.0;
+  double spacing = 0.25, max_radius = 10.0, fit_min = -1.0, margin = 0.0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "spacing", po::value(&spacing), "grid spacing in d (default d/4)")(
       "max-radius", po::value(&max_radius), "largest R of F(R), in d")(
-      "fit-min", po::value(&fit_min), "smallest R of the exponential fit (beyond the peak near d)")(
+      "fit-min", po::value(&fit_min), "smallest R of the exponential fit (default: one grid spacing)")(
       "method", po::value(&method), "fft (default) or direct (real-space reference)")(
       "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")("json", "print JSON");
   po::positional_options_description positional;
@@ -410,7 +410,7 @@ int correlate(int argc, char** argv) {
   if (!reader->problem().empty())
     std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
   if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
-  const auto fit = correlation.fit(fit_min);
+  const auto fit = correlation.fit(fit_min >= 0 ? fit_min : spacing);
   const auto radii = correlation.radii();
   const auto values = correlation.values();
   if (vm.count("json")) {

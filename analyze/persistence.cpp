@@ -8,6 +8,37 @@
 
 namespace gs::analyze {
 
+void ContactPersistence::KeyIndex::grow() {
+  const std::size_t capacity = m_keys.empty() ? 1024 : 2 * m_keys.size();
+  std::vector<std::uint64_t> keys(capacity, empty_key);
+  std::vector<std::uint32_t> values(capacity, 0);
+  m_shift = 64 - std::countr_zero(capacity);
+  for (std::size_t k = 0; k < m_keys.size(); ++k) {
+    if (m_keys[k] == empty_key) continue;
+    std::size_t slot = (m_keys[k] * 0x9E3779B97F4A7C15ull) >> m_shift;
+    while (keys[slot] != empty_key) slot = (slot + 1) & (capacity - 1);
+    keys[slot] = m_keys[k];
+    values[slot] = m_values[k];
+  }
+  m_keys = std::move(keys);
+  m_values = std::move(values);
+}
+
+std::uint32_t ContactPersistence::KeyIndex::find_or_insert(std::uint64_t key) {
+  if (2 * (m_size + 1) > m_keys.size()) grow();  // load factor at most 1/2
+  const std::size_t mask = m_keys.size() - 1;
+  std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> m_shift;  // Fibonacci hashing
+  while (true) {
+    if (m_keys[slot] == key) return m_values[slot];
+    if (m_keys[slot] == empty_key) {
+      m_keys[slot] = key;
+      m_values[slot] = static_cast<std::uint32_t>(m_size);
+      return static_cast<std::uint32_t>(m_size++);
+    }
+    slot = (slot + 1) & mask;
+  }
+}
+
 void ContactPersistence::add(const Frame& frame) {
   std::vector<std::uint32_t> active;
   active.reserve(frame.contacts.size());
@@ -16,12 +47,13 @@ void ContactPersistence::add(const Frame& frame) {
     auto b = static_cast<std::uint64_t>(frame.id[frame.contacts.j[k]]);
     if (a > b) std::swap(a, b);
     const std::uint64_t key = (a << 32) | (b & 0xFFFFFFFFu);
-    const auto [it, fresh] = m_index.emplace(key, static_cast<std::uint32_t>(m_index.size()));
-    active.push_back(it->second);
+    const std::uint32_t c = m_index.find_or_insert(key);
+    // A pair listed twice in a frame is one contact.
+    if (c >= m_last_frame.size()) m_last_frame.resize(c + 1, std::uint32_t(-1));
+    if (m_last_frame[c] == m_frame_contacts.size()) continue;
+    m_last_frame[c] = static_cast<std::uint32_t>(m_frame_contacts.size());
+    active.push_back(c);
   }
-  // A pair listed twice is one contact.
-  std::sort(active.begin(), active.end());
-  active.erase(std::unique(active.begin(), active.end()), active.end());
   m_frame_contacts.push_back(std::move(active));
   m_frame_strain.push_back(frame.strain);
   m_frame_time.push_back(frame.time);
@@ -45,9 +77,17 @@ void ContactPersistence::compute() {
   const std::size_t contacts = m_index.size();
   std::vector<std::uint64_t> bits(contacts * words, 0);
   std::vector<double> active_at(frames);
+  // First and last word where each contact is active: contacts live briefly, so the lag loop
+  // touches only their own span instead of the whole run.
+  std::vector<std::uint32_t> first_word(contacts, std::uint32_t(-1)), last_word(contacts, 0);
   for (std::size_t t = 0; t < frames; ++t) {
     active_at[t] = double(m_frame_contacts[t].size());
-    for (std::uint32_t c : m_frame_contacts[t]) bits[c * words + t / 64] |= std::uint64_t(1) << (t % 64);
+    const auto w = static_cast<std::uint32_t>(t / 64);
+    for (std::uint32_t c : m_frame_contacts[t]) {
+      bits[c * words + w] |= std::uint64_t(1) << (t % 64);
+      first_word[c] = std::min(first_word[c], w);
+      last_word[c] = std::max(last_word[c], w);
+    }
   }
   const std::size_t max_lag = std::min(frames - 1, m_max_lag ? m_max_lag : frames / 2);
   m_lags.assign(max_lag + 1, 0.0);
@@ -61,7 +101,9 @@ void ContactPersistence::compute() {
     std::uint64_t count = 0;
     for (std::size_t c = 0; c < contacts; ++c) {
       const std::uint64_t* b = &bits[c * words];
-      for (std::size_t w = 0; w + q < words; ++w) {
+      if (first_word[c] + q > last_word[c] + 1) continue;  // no pair of active frames this far apart
+      const std::size_t end = std::min<std::size_t>(words, last_word[c] + 1);
+      for (std::size_t w = first_word[c]; w + q < end + 1 && w + q < words; ++w) {
         std::uint64_t shifted = b[w + q] >> r;
         if (r && w + q + 1 < words) shifted |= b[w + q + 1] << (64 - r);
         count += static_cast<std::uint64_t>(std::popcount(b[w] & shifted));

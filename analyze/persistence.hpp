@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "frame.hpp"
@@ -34,9 +33,27 @@ class ContactPersistence {
   ExponentialFit fit(double floor = 0.05) const;
 
  private:
+  /// Contact key → dense index; open addressing with linear probing, because a general hash
+  /// map spent most of the time of a 1000-frame analysis in its node allocations.
+  class KeyIndex {
+   public:
+    std::uint32_t find_or_insert(std::uint64_t key);
+    std::size_t size() const { return m_size; }
+    bool empty() const { return m_size == 0; }
+
+   private:
+    void grow();
+    static constexpr std::uint64_t empty_key = ~std::uint64_t(0);  // never a pair (i < j)
+    std::vector<std::uint64_t> m_keys;
+    std::vector<std::uint32_t> m_values;
+    std::size_t m_size = 0;
+    int m_shift = 64;
+  };
+
   std::size_t m_max_lag;
   std::size_t m_dropped = 0;
-  std::unordered_map<std::uint64_t, std::uint32_t> m_index;
+  KeyIndex m_index;
+  std::vector<std::uint32_t> m_last_frame;  ///< per contact: the last frame it was added in
   std::vector<std::vector<std::uint32_t>> m_frame_contacts;
   std::vector<double> m_frame_strain, m_frame_time;
   std::vector<double> m_lags, m_time_lags, m_values;

@@ -36,3 +36,7 @@ if(benchmark_FOUND)
 endif()
 add_executable(restitution_scan bench/restitution_scan.cpp)
 target_link_libraries(restitution_scan PRIVATE gs_engine)
+
+add_test(NAME validate.pressure_control COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_pressure.sh
+         $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
+set_tests_properties(validate.pressure_control PROPERTIES LABELS validate TIMEOUT 1800)
