@@ -104,6 +104,17 @@ cp dense.h5 nan.h5
 check frame-with-nan 1 "$analyze" tessellate nan.h5
 expect nan-names-particle grep -q 'particle 7' err.txt
 
+# --config takes the long options' keys; --init FILE:FRAME starts from a frame of a run.
+printf 'grains = 150\ninertial-number = 0.2\nstrain = 0.05\nseed = 7\n' >run.ini
+check config-file 0 "$sim" --config run.ini -q -o config.h5
+"$analyze" info config.h5 --json >config.json
+expect config-grains grep -q '"grains": 150' config.json
+expect config-inertial grep -q '"inertial_number": "0.20000000000000001"' config.json
+check init-frame 0 "$sim" --init dense.h5:3 --cohesion-number 2 --strain 0.05 -q -o init.h5
+"$analyze" info init.h5 --json >init.json
+expect init-records-source grep -q '"init": "dense.h5:3"' init.json
+check init-bad-frame 1 "$sim" --init dense.h5:999 --strain 0.05 -q -o never2.h5
+
 # A truncated stream: every complete frame is kept and the damage is reported.
 "$sim" -N 200 --strain 0.2 --frame-every 0.05 -q -o full.gs
 size=$(stat -c %s full.gs)
