@@ -496,6 +496,7 @@ int persistence(int argc, char** argv) {
                 << Json()
                        .text("source", names[c])
                        .number("frames", double(curves[c].frames()))
+                       .array("T", curves[c].time_lags())
                        .array("D", curves[c].strain_lags())
                        .array("P", curves[c].values())
                        .raw("persistence_strain", fit_json(curves[c].fit(floor)))
@@ -510,9 +511,10 @@ int persistence(int argc, char** argv) {
   for (std::size_t c = 0; c < curves.size(); ++c) {
     std::cout << "# " << names[c] << ": " << curves[c].frames() << " frames; ";
     print_fit(std::cout, "D_p", curves[c].fit(floor));
-    std::cout << "# D P(D)\n" << std::setprecision(6);
+    std::cout << "# T D=shear_rate*T P\n" << std::setprecision(6);
     for (std::size_t k = 0; k < curves[c].values().size(); ++k)
-      std::cout << curves[c].strain_lags()[k] << " " << curves[c].values()[k] << "\n";
+      std::cout << curves[c].time_lags()[k] << " " << curves[c].strain_lags()[k] << " "
+                << curves[c].values()[k] << "\n";
   }
   if (curves.size() > 1)
     std::cout << "# collapse: max |P_a(D) - P_b(D)| = " << collapse
