@@ -24,14 +24,14 @@ cmake --build build -j"$(nproc)"
 echo "== demo: 1000 grains sheared at I = 0.1, eta = 1, to strain 8 =="
 mkdir -p demo
 ./build/gs-sim --grains 1000 --inertial-number 0.1 --cohesion-number 1 --strain 8 \
-  --frame-every 0.5 --seed 1 --output demo/run.h5 --summary demo/summary.json
+  --frame-every 0.1 --seed 1 --output demo/run.h5 --summary demo/summary.json
 ./build/gs-analyze info demo/run.h5
 cat demo/summary.json
 echo "== steady-state rheology =="
 ./build/gs-analyze rheology demo/run.h5
 echo "== radical tessellation of every frame =="
 ./build/gs-analyze tessellate demo/run.h5 -o demo/tessellated.h5
-echo "== correlation of the local solid fraction (last half of the frames) =="
-./build/gs-analyze cat demo/tessellated.h5 --frames 8: | ./build/gs-analyze correlate - | head -3
-echo "== contact persistence =="
-./build/gs-analyze persistence demo/run.h5 | head -2
+echo "== correlation of the local solid fraction, steady state (strain >= 4) =="
+./build/gs-analyze cat demo/tessellated.h5 --frames 40: | ./build/gs-analyze correlate - | head -2
+echo "== contact persistence, steady state (strain >= 4) =="
+./build/gs-analyze persistence demo/run.h5 --from-strain 4 | head -1

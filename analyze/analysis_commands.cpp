@@ -89,7 +89,8 @@ std::string fit_json(const ExponentialFit& f) {
 void print_fit(std::ostream& out, const std::string& name, const ExponentialFit& f) {
   out << std::setprecision(5);
   if (f.holds)
-    out << name << " = " << f.scale << " ± " << f.scale_error << "  (range " << f.x_min << " .. "
+    out << name << " = " << f.scale << " ± " << f.scale_error << ", amplitude " << f.amplitude
+        << "  (range " << f.x_min << " .. "
         << f.x_max << ", " << f.points << " points, RMS residual of ln " << f.residual << ")\n";
   else
     out << name << ": " << f.verdict << "\n";
@@ -376,13 +377,15 @@ int tessellate(int argc, char** argv) {
 int correlate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, method = "fft";
-  double spacing = 0.25, max_radius = 10.0, fit_min = -1.0, margin = 0.0;
+  double spacing = 0.25, max_radius = 10.0, fit_min = -1.0, margin = 0.0, from_strain = -INFINITY;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "spacing", po::value(&spacing), "grid spacing in d (default d/4)")(
       "max-radius", po::value(&max_radius), "largest R of F(R), in d")(
       "fit-min", po::value(&fit_min), "smallest R of the exponential fit (default: one grid spacing)")(
       "method", po::value(&method), "fft (default) or direct (real-space reference)")(
-      "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")("json", "print JSON");
+      "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")(
+      "from-strain", po::value(&from_strain), "use only frames at this strain or later (skip the transient)")(
+      "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
@@ -400,7 +403,7 @@ int correlate(int argc, char** argv) {
   RadicalTessellation tessellation(margin);
   while (auto record = reader->next()) {
     const auto* frame = std::get_if<Frame>(&*record);
-    if (!frame) continue;
+    if (!frame || frame->strain < from_strain) continue;
     tessellation.compute(*frame);
     // ν_i from an upstream `tessellate` is used as given; the cells come from our own pass.
     const std::vector<double>& nu =
@@ -438,10 +441,12 @@ int persistence(int argc, char** argv) {
   po::options_description options("options");
   std::vector<std::string> inputs;
   std::size_t max_lag = 0;
-  double floor = 0.05;
+  double floor = 0.05, from_strain = -INFINITY;
   options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs ('-' = stdin)")(
       "max-lag", po::value(&max_lag), "largest lag in frames (default: half the frames)")(
-      "floor", po::value(&floor), "fit P(D) down to this value")("json", "print JSON");
+      "floor", po::value(&floor), "fit P(D) down to this value")(
+      "from-strain", po::value(&from_strain), "use only frames at this strain or later (skip the transient)")(
+      "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", -1);
   po::variables_map vm;
@@ -458,7 +463,7 @@ int persistence(int argc, char** argv) {
     while (auto record = reader->next())
       if (const auto* f = std::get_if<Frame>(&*record)) {
         f->validate();
-        p.add(*f);
+        if (f->strain >= from_strain) p.add(*f);
       }
     if (!reader->problem().empty())
       std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";

@@ -117,7 +117,10 @@ void ContactPersistence::compute() {
 }
 
 ExponentialFit ContactPersistence::fit(double floor) const {
-  return fit_exponential(m_lags, m_values, 0.0, m_lags.empty() ? 0.0 : m_lags.back(), floor, true);
+  // From the first lag on, with a free amplitude A: in flowing samples P first drops within
+  // a few collision times (brief collisional contacts), and D_p describes the decay after it.
+  if (m_lags.size() < 2) return fit_exponential(m_lags, m_values, 0.0, 0.0, floor, false);
+  return fit_exponential(m_lags, m_values, m_lags[1], m_lags.back(), floor, false);
 }
 
 }  // namespace gs::analyze

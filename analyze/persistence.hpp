@@ -29,7 +29,8 @@ class ContactPersistence {
   const std::vector<double>& strain_lags() const { return m_lags; }
   const std::vector<double>& time_lags() const { return m_time_lags; }
   const std::vector<double>& values() const { return m_values; }
-  /// P(D) ≈ exp(−D / D_p) through P(0) = 1, over the points with P > floor.
+  /// P(D) ≈ A exp(−D / D_p) from the first lag on, over the points with P > floor; A < 1
+  /// measures the contacts lost within one frame interval (collisions).
   ExponentialFit fit(double floor = 0.05) const;
 
  private:

@@ -202,6 +202,10 @@ StreamWriter::StreamWriter(const std::string& path, const Parameters& parameters
   }
   if (append) {
     m_bytes = static_cast<std::uint64_t>(std::ftell(m_file));
+    StreamReader existing(path);
+    while (existing.next()) {
+    }
+    m_records = existing.record_count();
     return;
   }
   std::fwrite(stream_magic, 1, sizeof stream_magic, m_file);

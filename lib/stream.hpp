@@ -28,7 +28,9 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
 /// killed writer leaves every earlier record readable.
 class StreamWriter final : public TrajectoryWriter {
  public:
-  /// path "-" writes to stdout.
+  /// path "-" writes to stdout. With append, records are added to an existing stream whose
+  /// damaged tail and end record were already cut off (truncate_stream); its records are
+  /// counted so that the end record is the same as if it had been written in one go.
   StreamWriter(const std::string& path, const Parameters& parameters, bool append = false);
   ~StreamWriter() override;
   StreamWriter(const StreamWriter&) = delete;
@@ -64,6 +66,8 @@ class StreamReader final : public TrajectoryReader {
   const std::string& source() const override { return m_name; }
   /// Bytes of complete records consumed so far (including the header).
   std::uint64_t good_bytes() const { return m_good_bytes; }
+  /// Complete records read so far, the parameters record included.
+  std::uint64_t record_count() const { return m_records; }
 
  private:
   enum class Got { record, end, damaged };

@@ -651,7 +651,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
     out.put(m_omega); out.put(m_torque); out.put(m_radius); out.put(m_mass); out.put(m_id);
     out.put(m_original);
     out.put(m_pair_i); out.put(m_pair_j); out.put(m_pair_xi); out.put(m_pair_h);
-    out.put(m_reference); out.put(m_lattice_drift); out.put(m_shear_drift);
+    out.put(m_reference); out.put(m_lattice_drift); out.put(m_shear_drift); out.put(m_shear_margin);
     out.put(std::vector<double>(m_stress, m_stress + 4));
     out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
     out.put(extra);
@@ -692,8 +692,8 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   std::vector<double> pair_xi, pair_h;
   in.get(pair_i); in.get(pair_j); in.get(pair_xi); in.get(pair_h);
   std::vector<Vec2> reference;
-  double drift, shear_drift;
-  in.get(reference); in.get(drift); in.get(shear_drift);
+  double drift, shear_drift, shear_margin;
+  in.get(reference); in.get(drift); in.get(shear_drift); in.get(shear_margin);
   std::vector<double> stress, contact_stress;
   in.get(stress);
   in.get(contact_stress);
@@ -701,6 +701,7 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   auto forces = s.m_force;
   auto torques = s.m_torque;
   s.initialise_derived();
+  s.m_shear_margin = shear_margin;  // fixed at the start of the run, not by the current H
   s.m_force = std::move(forces);
   s.m_torque = std::move(torques);
   // Rebuild the derived pair data from the saved list, then restore the list bookkeeping so

@@ -18,8 +18,8 @@ namespace gs::sim {
 /// A run that went numerically wrong (non-finite force, overlap beyond half a radius).
 class Divergence : public std::runtime_error {
  public:
-  Divergence(std::int64_t step, const std::string& what)
-      : std::runtime_error("diverged at step " + std::to_string(step) + ": " + what), step(step) {}
+  Divergence(std::int64_t at, const std::string& what)
+      : std::runtime_error("diverged at step " + std::to_string(at) + ": " + what), step(at) {}
   std::int64_t step;
 };
 

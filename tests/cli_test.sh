@@ -151,5 +151,17 @@ for attempt in 1 2; do
   expect "resume-cleans-up-$attempt" test ! -e killed/run.h5.checkpoint
 done
 
+# The same for a stream output, whose end record counts every record.
+sargs=(-N 300 --strain 2 --checkpoint-every 0.1 --frame-every 0.25 --threads 2 -q -o run.gs)
+(cd ref && "$sim" "${sargs[@]}")
+rm -f killed/run.gs*
+(cd killed && exec "$sim" "${sargs[@]}") &
+pid=$!
+sleep 1
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+[ -e killed/run.gs.checkpoint ] && (cd killed && "$sim" "${sargs[@]}" --resume)
+expect resume-stream-bitwise cmp -s ref/run.gs killed/run.gs
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -158,11 +158,14 @@ TEST(Simulation, VerletListKeepsEveryContactWhileShearing) {
     // Every pair closer than contact must be in the list, whatever δ and H are now.
     const auto listed = s.neighbour_pairs();
     const std::set<std::pair<std::uint32_t, std::uint32_t>> in_list(listed.begin(), listed.end());
+    const auto position = s.positions();
+    const auto radius = s.radii();
     for (std::uint32_t i = 0; i < s.size(); ++i)
-      for (std::uint32_t j = i + 1; j < s.size(); ++j)
-        if (norm(s.box().minimum_image(s.positions()[j] - s.positions()[i])) <
-            s.radii()[i] + s.radii()[j])
+      for (std::uint32_t j = i + 1; j < s.size(); ++j) {
+        if (norm(s.box().minimum_image(position[j] - position[i])) < radius[i] + radius[j]) {
           ASSERT_TRUE(in_list.count({i, j})) << i << " " << j << " at step " << k;
+        }
+      }
   }
   EXPECT_GT(s.rebuild_count(), 2u);
 }
@@ -198,11 +201,15 @@ TEST(Simulation, ContactFreeGasStaysOnTheAffineProfileAcrossTheBoundary) {
       last_y = s.positions()[0].y;
     }
     EXPECT_EQ(s.frame().contacts.size(), 0u);
-    if (drift > 0) EXPECT_GE(crossings, 1);
+    if (drift > 0) {
+      EXPECT_GE(crossings, 1);
+    }
+    const auto position = s.positions();
+    const auto velocity = s.velocities();
     for (std::size_t k = 0; k < s.size(); ++k) {
-      const double relative = s.velocities()[k].x - rate * (s.positions()[k].y - 15.0);
+      const double relative = velocity[k].x - rate * (position[k].y - 15.0);
       EXPECT_NEAR(relative, -rate * drift * s.time(), 1e-9) << "grain " << k << " drift " << drift;
-      EXPECT_DOUBLE_EQ(s.velocities()[k].y, drift);
+      EXPECT_DOUBLE_EQ(velocity[k].y, drift);
     }
   }
 }
