@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -180,13 +181,12 @@ int cat(int argc, char** argv) {
   auto reader = open_reader(input);
   long first = 0, last = std::numeric_limits<long>::max();
   if (!range.empty()) {
-    // A negative index needs the frame count; a stream is read once, so count from parameters
-    // is not possible: only archives accept negative indices.
+    // A negative index counts from the end, so the frames are counted first; stdin can be
+    // read only once.
     long count = std::numeric_limits<long>::max();
     if (range.find('-') != std::string::npos) {
-      auto counter = open_reader(input == "-" ? throw UsageError("negative frame indices need a file, "
-                                                                 "not stdin")
-                                              : input);
+      if (input == "-") throw UsageError("negative frame indices need a file, not stdin");
+      auto counter = open_reader(input);
       count = 0;
       while (auto record = counter->next())
         if (std::holds_alternative<Frame>(*record)) ++count;

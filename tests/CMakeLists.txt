@@ -40,3 +40,7 @@ target_link_libraries(restitution_scan PRIVATE gs_engine)
 add_test(NAME validate.pressure_control COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_pressure.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(validate.pressure_control PROPERTIES LABELS validate TIMEOUT 1800)
+
+add_test(NAME integration.campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(integration.campaign PROPERTIES LABELS integration TIMEOUT 900
+                     ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

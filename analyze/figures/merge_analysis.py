@@ -1,0 +1,11 @@
+"""Merges the JSON outputs of one run's analyses (rheology, tessellate, correlate, persistence)
+into one JSON object on stdout. Usage: merge_analysis.py RUN_BASE (without extension)."""
+import json
+import sys
+
+base = sys.argv[1]
+merged = {}
+for part in ("rheology", "tessellate", "correlate", "persistence"):
+    with open(f"{base}.{part}.json") as f:
+        merged[part] = json.load(f)
+json.dump(merged, sys.stdout, indent=1)

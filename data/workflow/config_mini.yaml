@@ -1,0 +1,13 @@
+# A miniature campaign for CI: the whole workflow in about a minute.
+inertial_numbers: [0.1, 0.2, 0.3]
+cohesion_numbers: [0, 2]
+grains: 200
+strain: 12
+frame_every: 0.1
+seed: 1
+threads: 1
+extra: "--initial-solid-fraction 0.5"   # passed to gs-sim as is
+runs: mini/runs
+reduced: mini/campaign
+figures: mini/figures
+snapshots: ["0.1:0", "0.1:2"]

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The whole campaign workflow on a miniature grid (config_mini.yaml): simulate, analyse, reduce,
+# draw Figs. 1-4 from the reduced archive alone. Usage: campaign_test.sh BUILD_DIR
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$root/data/workflow/config_mini.yaml" "$work/"
+GS_BIN=$1 snakemake -s "$root/data/workflow/Snakefile" -d "$work" --configfile "$work/config_mini.yaml" \
+  -j 2 -q >"$work/log.txt" 2>&1 || { cat "$work/log.txt"; exit 1; }
+for n in 1 2 3 4; do
+  for ext in png pdf; do
+    test -s "$work/mini/figures/fig$n.$ext" || { echo "missing fig$n.$ext"; exit 1; }
+  done
+done
+# The figures come from the reduced archive alone: redraw them without the raw runs.
+rm -rf "$work/mini/runs" "$work/mini/figures"
+/usr/bin/python3 "$root/analyze/figures/make_figures.py" "$work/mini/campaign/reduced.h5" "$work/mini/figures"
+test -s "$work/mini/figures/fig4.pdf"
+/usr/bin/python3 - "$work/mini/campaign/reduced.h5" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1]) as f:
+    runs = list(f["runs"])
+    assert len(runs) == 6, runs
+    for name in runs:
+        g = f["runs"][name]
+        assert g["correlation/F"][0] == 1.0, name
+        assert g["persistence/P"][0] == 1.0, name
+    assert len(f["snapshots"]) == 2
+print("campaign: 1 passed, 0 failed")
+PY
