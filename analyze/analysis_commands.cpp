@@ -123,8 +123,7 @@ Rheology rheology_of(const std::string& path) {
   std::vector<Observables> o;
   while (auto r = reader->next())
     if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
-  if (!reader->problem().empty())
-    std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+  report_tail(*reader);
   Rheology r;
   r.source = reader->source();
   if (o.size() < 16)
@@ -348,8 +347,7 @@ int tessellate(int argc, char** argv) {
     }
   }
   if (writer) writer->close();
-  if (!reader->problem().empty())
-    std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+  report_tail(*reader);
   if (frames == 0) throw InputError(reader->source() + ": no frame to tessellate");
   mean_nu /= double(frames);
   if (output == "-") return exit_ok;  // stdout carries the frames
@@ -410,8 +408,7 @@ int correlate(int argc, char** argv) {
         frame->local_solid_fraction.empty() ? tessellation.solid_fractions() : frame->local_solid_fraction;
     correlation.add(*frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
   }
-  if (!reader->problem().empty())
-    std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+  report_tail(*reader);
   if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
   const auto fit = correlation.fit(fit_min >= 0 ? fit_min : spacing);
   const auto radii = correlation.radii();
@@ -465,8 +462,7 @@ int persistence(int argc, char** argv) {
         f->validate();
         if (f->strain >= from_strain) p.add(*f);
       }
-    if (!reader->problem().empty())
-      std::cerr << "gs-analyze: warning: " << reader->source() << ": " << reader->problem() << "\n";
+    report_tail(*reader);
     try {
       p.compute();
     } catch (const InputError& e) {

@@ -34,12 +34,6 @@ std::string json_escape(const std::string& s) {
   return out;
 }
 
-/// Reports a damaged tail on stderr; the complete records before it were processed.
-void report_tail(const TrajectoryReader& reader) {
-  if (!reader.problem().empty())
-    std::cerr << "gs-analyze: warning: " << reader.source() << ": " << reader.problem()
-              << "; kept every complete record before it\n";
-}
 
 }  // namespace
 

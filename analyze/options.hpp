@@ -5,6 +5,8 @@
 #include <iostream>
 #include <string>
 
+#include "trajectory.hpp"
+
 namespace gs::analyze {
 
 namespace po = boost::program_options;
@@ -20,6 +22,13 @@ inline bool parse(int argc, char** argv, const std::string& usage, po::options_d
   }
   po::notify(vm);
   return true;
+}
+
+/// Reports a damaged tail on stderr; the complete records before it were processed.
+inline void report_tail(const TrajectoryReader& reader) {
+  if (!reader.problem().empty())
+    std::cerr << "gs-analyze: warning: " << reader.source() << ": " << reader.problem()
+              << "; kept every complete record before it\n";
 }
 
 }  // namespace gs::analyze

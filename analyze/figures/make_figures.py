@@ -85,36 +85,27 @@ with h5py.File(path, "r") as f:
     a.legend(fontsize=7)
     save(fig, "fig2")
 
-    # Fig. 3: spatial correlation.
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     reference = min(inertials, key=lambda i: abs(i - 0.1))
-    for i, e, g in sorted(runs, key=lambda t: t[1]):
-        if i == reference:
-            R, F = g["correlation/R"][:], g["correlation/F"][:]
-            a.semilogy(R[F > 0], F[F > 0], label=f"η = {e:g}")
-    for i in inertials:
-        sel = sorted((e, g) for ii, e, g in runs if ii == i)
-        lc = np.array([g["correlation"].attrs["scale"] for _, g in sel])
-        b.plot([e for e, _ in sel], lc, "o-", label=f"I = {i:g}")
-    a.set(xlabel="R / d", ylabel="F(R)", title=f"(a) I = {reference:g}", ylim=(1e-3, 1.1))
-    b.set(xlabel="η", ylabel="L_c / d", title="(b) correlation length (rejected fits omitted)")
-    a.legend(fontsize=7)
-    b.legend(fontsize=7)
-    save(fig, "fig3")
 
-    # Fig. 4: contact persistence.
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    for i, e, g in sorted(runs, key=lambda t: t[1]):
-        if i == reference:
-            D, P = g["persistence/D"][:], g["persistence/P"][:]
-            a.semilogy(D[P > 0], P[P > 0], label=f"η = {e:g}")
-    for i in inertials:
-        sel = sorted((e, g) for ii, e, g in runs if ii == i)
-        dp = np.array([g["persistence"].attrs["scale"] for _, g in sel])
-        b.plot([e for e, _ in sel], dp, "o-", label=f"I = {i:g}")
-    a.set(xlabel="D = γ̇T", ylabel="P(D)", title=f"(a) I = {reference:g}")
-    b.set(xlabel="η", ylabel="D_p", title="(b) persistence strain (rejected fits omitted)")
-    a.legend(fontsize=7)
-    b.legend(fontsize=7)
-    save(fig, "fig4")
+    def curves_and_scales(name, group, x, y, xlabel, ylabel, scale_label, title):
+        """(a) the curves of every eta at I ~ 0.1, (b) the fitted scale against eta per I."""
+        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+        for i, e, g in sorted(runs, key=lambda t: t[1]):
+            if i == reference:
+                X, Y = g[f"{group}/{x}"][:], g[f"{group}/{y}"][:]
+                a.semilogy(X[Y > 0], Y[Y > 0], label=f"η = {e:g}")
+        for i in inertials:
+            sel = sorted((e, g) for ii, e, g in runs if ii == i)
+            values = np.array([g[group].attrs["scale"] for _, g in sel])
+            b.plot([e for e, _ in sel], values, "o-", label=f"I = {i:g}")
+        a.set(xlabel=xlabel, ylabel=ylabel, title=f"(a) I = {reference:g}")
+        b.set(xlabel="η", ylabel=scale_label, title=f"(b) {title} (rejected fits omitted)")
+        a.legend(fontsize=7)
+        b.legend(fontsize=7)
+        save(fig, name)
+
+    curves_and_scales("fig3", "correlation", "R", "F", "R / d", "F(R)", "L_c / d",
+                      "correlation length")
+    curves_and_scales("fig4", "persistence", "D", "P", "D = γ̇T", "P(D)", "D_p",
+                      "persistence strain")
 print("figures written to", out)
