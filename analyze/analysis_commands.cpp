@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "archive.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "correlation.hpp"
@@ -121,9 +122,13 @@ struct Rheology {
 Rheology rheology_of(const std::string& path) {
   auto reader = open_reader(path);
   std::vector<Observables> o;
-  while (auto r = reader->next())
-    if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
-  report_tail(*reader);
+  if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
+    o = archive->observables();  // an archive keeps them apart: no frame needs decoding
+  } else {
+    while (auto r = reader->next())
+      if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
+    report_tail(*reader);
+  }
   Rheology r;
   r.source = reader->source();
   if (o.size() < 16)
