@@ -10,4 +10,5 @@ extra: "--initial-solid-fraction 0.5"   # passed to gs-sim as is
 runs: mini/runs
 reduced: mini/campaign
 figures: mini/figures
+persistence_max_lag: 40   # frames: P(D) up to D = 4 at frame_every 0.1; longer lags reach the noise
 snapshots: ["0.1:0", "0.1:2"]
