@@ -30,7 +30,7 @@ class Json {
     return *this;
   }
   Json& text(const std::string& key, const std::string& v) {
-    item(key) << '"' << escape(v) << '"';
+    item(key) << '"' << json_escape(v) << '"';
     return *this;
   }
   Json& boolean(const std::string& key, bool v) {
@@ -55,14 +55,6 @@ class Json {
     std::ostringstream s;
     s << std::setprecision(10) << v;
     return s.str();
-  }
-  static std::string escape(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
-    }
-    return out;
   }
   std::ostream& item(const std::string& key) {
     m_body << (m_first ? "\n  \"" : ",\n  \"") << key << "\": ";

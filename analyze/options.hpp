@@ -2,6 +2,7 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <cstdio>
 #include <iostream>
 #include <string>
 
@@ -23,6 +24,23 @@ inline bool parse(int argc, char** argv, const std::string& usage, po::options_d
   po::notify(vm);
   return true;
 }
+
+/// Escapes text for a JSON string literal (quotes, backslashes, control characters).
+inline std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
+
 
 /// Reports a damaged tail on stderr; the complete records before it were processed.
 inline void report_tail(const TrajectoryReader& reader) {

@@ -64,8 +64,6 @@ class StreamReader final : public TrajectoryReader {
   std::optional<Record> next() override;
   const std::string& problem() const override { return m_problem; }
   const std::string& source() const override { return m_name; }
-  /// Bytes of complete records consumed so far (including the header).
-  std::uint64_t good_bytes() const { return m_good_bytes; }
   /// Complete records read so far, the parameters record included.
   std::uint64_t record_count() const { return m_records; }
 
