@@ -102,13 +102,15 @@ int info(int argc, char** argv) {
 
 namespace {
 
-/// Copies records [first, last) of the frames (and the observables between them) to a writer.
-void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first, long last) {
+/// Copies every stride-th frame of records [first, last) (and the observables between them) to
+/// a writer.
+void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first, long last,
+                  long stride = 1) {
   long index = 0;
   while (auto record = reader.next()) {
     if (const auto* frame = std::get_if<Frame>(&*record)) {
       frame->validate();
-      if (index >= first && index < last) writer.write(*frame);
+      if (index >= first && index < last && (index - first) % stride == 0) writer.write(*frame);
       ++index;
     } else if ((index > first && index <= last) || (first == 0 && index == 0)) {
       // Samples taken after a kept frame (or before the first frame of the run) are kept.
@@ -144,16 +146,18 @@ int cat(int argc, char** argv) {
   std::string input, output = "-", range;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "output,o", po::value(&output), "stream to write (default '-' = stdout)")(
-      "frames", po::value(&range), "frame range A:B (half-open; negative counts from the end)");
+      "frames", po::value(&range),
+      "frame range A:B or A:B:S (half-open; negative counts from the end; every S-th frame)");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
-  if (!parse(argc, argv, "gs-analyze cat RUN [--frames A:B] [-o OUT]\n\nWrites frames of an "
-                         "archive or stream as a stream, with the observables sampled among them.",
+  if (!parse(argc, argv, "gs-analyze cat RUN [--frames A:B[:S]] [-o OUT]\n\nWrites frames of "
+                         "an archive or stream as a stream, with the observables sampled among "
+                         "them.",
              options, positional, vm))
     return exit_ok;
   auto reader = open_reader(input);
-  long first = 0, last = std::numeric_limits<long>::max();
+  long first = 0, last = std::numeric_limits<long>::max(), stride = 1;
   if (!range.empty()) {
     // A negative index counts from the end, so the frames are counted first; stdin can be
     // read only once.
@@ -165,10 +169,10 @@ int cat(int argc, char** argv) {
       while (auto record = counter->next())
         if (std::holds_alternative<Frame>(*record)) ++count;
     }
-    parse_range(range, count, first, last);
+    parse_range(range, count, first, last, stride);
   }
   StreamWriter writer(output, reader->parameters());
-  copy_records(*reader, writer, first, last);
+  copy_records(*reader, writer, first, last, stride);
   writer.close();
   report_tail(*reader);
   return exit_ok;

@@ -6,9 +6,32 @@
 
 #include "error.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace gs {
 
+namespace {
+
+/// Keeps freed heap memory in the process. Per-frame work (a CGAL triangulation built and
+/// cleared for every frame, HDF5's buffers) frees a few megabytes at the top of the heap;
+/// glibc's default trims the heap whenever more than 128 KiB are free there and then grows it
+/// again for the next frame, thousands of brk calls per frame, each re-faulting zeroed pages.
+/// Measured on `gs-analyze tessellate` (1000 grains, 20 frames): 8.4 s, 86 % of it in the
+/// kernel, against 0.25 s with these settings. Peak memory is unchanged.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_TOP_PAD, 16 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+#endif
+}
+
+}  // namespace
+
 int run_command(const std::string& program, const std::function<int()>& body) {
+  keep_freed_memory();
   try {
     return body();
   } catch (const UsageError& e) {
@@ -23,11 +46,26 @@ int run_command(const std::string& program, const std::function<int()>& body) {
   }
 }
 
-void parse_range(const std::string& text, long count, long& first, long& last) {
+void parse_range(const std::string& text, long count, long& first, long& last, long& stride) {
   first = 0;
   last = count;
+  stride = 1;
   if (text.empty()) return;
-  const auto colon = text.find(':');
+  std::string range = text;
+  if (const auto second = text.find(':', text.find(':') + 1);
+      text.find(':') != std::string::npos && second != std::string::npos) {
+    range = text.substr(0, second);
+    const std::string step = text.substr(second + 1);
+    std::size_t used = 0;
+    try {
+      stride = step.empty() ? 1 : std::stol(step, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if ((!step.empty() && used != step.size()) || stride <= 0)
+      throw UsageError("bad frame stride in '" + text + "'; expected A:B:S with S > 0");
+  }
+  const auto colon = range.find(':');
   auto number = [&](const std::string& s, long fallback) {
     if (s.empty()) return fallback;
     std::size_t used = 0;
@@ -37,15 +75,15 @@ void parse_range(const std::string& text, long count, long& first, long& last) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != s.size()) throw UsageError("bad frame range '" + text + "'; expected A:B");
+    if (used != s.size()) throw UsageError("bad frame range '" + text + "'; expected A:B[:S]");
     return value < 0 ? count + value : value;
   };
   if (colon == std::string::npos) {
-    first = number(text, 0);
+    first = number(range, 0);
     last = first + 1;
   } else {
-    first = number(text.substr(0, colon), 0);
-    last = number(text.substr(colon + 1), count);
+    first = number(range.substr(0, colon), 0);
+    last = number(range.substr(colon + 1), count);
   }
   first = std::max(0L, std::min(first, count));
   last = std::max(first, std::min(last, count));

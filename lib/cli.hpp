@@ -14,8 +14,13 @@ inline constexpr int exit_usage = 2;    ///< malformed command line or parameter
 /// code of SPEC §6: UsageError and option-parsing errors → 2, everything else → 1.
 int run_command(const std::string& program, const std::function<int()>& body);
 
-/// Parses a frame range "A:B" (half-open, either end optional, negative counts from the end)
-/// into [first, last) for a trajectory of `count` frames. Throws UsageError.
-void parse_range(const std::string& text, long count, long& first, long& last);
+/// Parses a frame range "A:B" or "A:B:S" (half-open, either end optional, negative counts from
+/// the end; S > 0 keeps every S-th frame from A on) into [first, last) and stride for a
+/// trajectory of `count` frames. Throws UsageError.
+void parse_range(const std::string& text, long count, long& first, long& last, long& stride);
+inline void parse_range(const std::string& text, long count, long& first, long& last) {
+  long stride = 1;
+  parse_range(text, count, first, last, stride);
+}
 
 }  // namespace gs

@@ -66,6 +66,10 @@ expect info-frames grep -q '"frames": 3' out.txt
 check cat-range 0 "$analyze" cat piped.h5 --frames 1:2 -o one.gs
 check info-stream 0 "$analyze" info one.gs
 expect cat-one-frame grep -q '^frames  *1$' out.txt
+check cat-stride 0 "$analyze" cat piped.h5 --frames 0:3:2 -o strided.gs
+check info-strided 0 "$analyze" info strided.gs
+expect cat-every-second-frame grep -q '^frames  *2$' out.txt
+check cat-zero-stride 2 "$analyze" cat piped.h5 --frames 0:3:0
 check export-lammps 0 "$analyze" export piped.h5 -o dump.lammps --contacts dump.local
 expect export-header grep -q 'ITEM: BOX BOUNDS xy xz yz pp pp pp' dump.lammps
 expect export-local grep -q 'ITEM: ENTRIES index id1 id2 fn ft overlap' dump.local
