@@ -1,6 +1,7 @@
 add_library(gs_analysis STATIC
   analyze/io_commands.cpp
   analyze/tessellation.cpp
+  analyze/tessellation_exact.cpp
   analyze/statistics.cpp
   analyze/persistence.cpp
   analyze/correlation.cpp

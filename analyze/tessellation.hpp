@@ -65,4 +65,10 @@ class RadicalTessellation {
 /// other grain's nearby images. O(N²); the accuracy reference for the tests.
 std::vector<double> brute_force_power_areas(const Frame& frame);
 
+/// Power-cell areas with exact constructions (CGAL Epeck: exact orthocentres, exact polygon
+/// areas, rounded once at the end), image copies within the given margin. Slow; the reference
+/// for the inexact constructions of RadicalTessellation. Throws InputError when a cell reaches
+/// the hull of the copies (margin too small).
+std::vector<double> exact_power_areas(const Frame& frame, double margin = 3.0);
+
 }  // namespace gs::analyze

@@ -129,3 +129,40 @@ TEST(Tessellation, LocateFindsTheCellOfSmallestPowerDistance) {
     EXPECT_EQ(t.locate(r), owner) << trial;
   }
 }
+
+TEST(Tessellation, InexactConstructionsAgreeWithExactOnes) {
+  // Sheared random packings, and a square lattice where every cell vertex is shared by four
+  // cocircular disks (the degenerate case of the predicates).
+  for (double delta : {0.0, 3.3}) {
+    const Frame f = test::deposit(300, Box(18.0, 17.0, delta), 0.6, 21);
+    RadicalTessellation t;
+    t.compute(f);
+    const auto exact = gs::analyze::exact_power_areas(f);
+    for (std::size_t k = 0; k < f.size(); ++k)
+      EXPECT_NEAR(t.areas()[k], exact[k], 1e-12 * exact[k]) << "grain " << k;
+  }
+  Frame lattice = test::deposit(0, Box(9.0, 9.0, 0.0), 0.5, 1);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      lattice.position.push_back({1.5 * i + 0.75, 1.5 * j + 0.75});
+      lattice.velocity.push_back({});
+      lattice.angular_velocity.push_back(0.0);
+      lattice.radius.push_back(0.5);
+      lattice.mass.push_back(1.0);
+      lattice.id.push_back(i * 6 + j);
+    }
+  for (double area : gs::analyze::exact_power_areas(lattice)) EXPECT_EQ(area, 2.25);
+}
+
+TEST(Tessellation, CoincidentCentresHideOneGrainAndKeepTheAreaSum) {
+  Frame f = test::deposit(50, Box(10.0, 10.0, 0.5), 0.4, 4);
+  f.position[1] = f.position[0];
+  f.radius[1] = f.radius[0];
+  RadicalTessellation t;
+  t.compute(f);
+  EXPECT_EQ(t.hidden_count(), 1u);
+  EXPECT_TRUE(t.areas()[0] == 0.0 || t.areas()[1] == 0.0);
+  EXPECT_GT(t.areas()[0] + t.areas()[1], 0.0);
+  EXPECT_NEAR(sum(t.areas()), f.box.area(), 1e-10 * f.box.area());
+  for (double nu : t.solid_fractions()) EXPECT_TRUE(std::isfinite(nu));
+}

@@ -43,7 +43,7 @@ if exit_code == 0 and os.path.getsize(run) > 0:
     if "correlate" in spec["analyses"]:
         tess = base + ".tess.h5"
         result["tessellate"], result["tessellate_seconds"] = analyze(
-            "tessellate", run, "-o", tess, "--from-strain", start)
+            "tessellate", run, "-o", tess)
         correlate, seconds = analyze("correlate", tess, "--from-strain", start)
         result["correlate"] = {k: correlate[k] for k in ("frames", "spacing", "anisotropy",
                                                           "correlation_length", "R", "F")}

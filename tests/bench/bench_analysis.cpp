@@ -1,5 +1,6 @@
 // Benchmarks of the analyses, each beside its baseline in the same run (docs/performance.md):
-// tessellation against the bare CGAL insertion of the same weighted points, FFT correlation
+// tessellation against the bare CGAL insertion of the same weighted points and against exact
+// constructions, FFT correlation
 // against the real-space sum, and persistence at 1000 frames x 8000 contacts.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_2.h>
@@ -49,6 +50,23 @@ void Tessellation(benchmark::State& state) {
     benchmark::DoNotOptimize(t.areas().data());
   }
   state.counters["images"] = double(t.image_count());
+}
+
+/// The same tessellation with exact constructions (Epeck), and how far the inexact areas are
+/// from it (largest relative difference over the cells).
+void ExactTessellation(benchmark::State& state) {
+  const Frame& f = configuration(state.range(0));
+  analyze::RadicalTessellation inexact;
+  inexact.compute(f);
+  std::vector<double> exact;
+  for (auto _ : state) {
+    exact = analyze::exact_power_areas(f);
+    benchmark::DoNotOptimize(exact.data());
+  }
+  double worst = 0.0;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (exact[k] > 0) worst = std::max(worst, std::abs(inexact.areas()[k] - exact[k]) / exact[k]);
+  state.counters["max_rel_diff"] = worst;
 }
 
 void BareCgalInsertion(benchmark::State& state) {
@@ -126,6 +144,7 @@ void Persistence(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(Tessellation)->Arg(4000)->Arg(64000)->Unit(benchmark::kMillisecond);
+BENCHMARK(ExactTessellation)->Arg(4000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BareCgalInsertion)->Arg(4000)->Arg(64000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Correlation, fft, analyze::SolidFractionCorrelation::Method::fft)
     ->Arg(1000)->Arg(4000)->Arg(16000)->Unit(benchmark::kMillisecond);
