@@ -44,8 +44,13 @@ class Json {
     out << ']';
     return *this;
   }
+  /// Nests a JSON value, indenting its lines one level deeper.
   Json& raw(const std::string& key, const std::string& json) {
-    item(key) << json;
+    auto& out = item(key);
+    for (char c : json) {
+      out << c;
+      if (c == '\n') out << "  ";
+    }
     return *this;
   }
   std::string str() const { return "{" + m_body.str() + (m_first ? "}" : "\n}"); }
