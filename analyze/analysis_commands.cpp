@@ -170,6 +170,12 @@ Rheology rheology_of(const std::string& path) {
   } else if (std::abs(r.pressure.mean - 1.0) > 3.0 * r.pressure.error + 0.02) {
     r.verdict = "pressure not controlled: <sigma_yy> = " + show(r.pressure.mean) + " ± " +
                 show(r.pressure.error);
+  } else if (r.pressure.error > 0.1) {
+    // An oscillating cell height gives a mean near P with an error bar so wide that it cannot
+    // tell (g_P too small for the stiffness): not a controlled pressure either.
+    r.verdict = "pressure not controlled: <sigma_yy> = " + show(r.pressure.mean) + " ± " +
+                show(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell; " +
+                "raise --pressure-damping)";
   } else {
     r.steady = true;
     r.verdict = "steady";

@@ -80,6 +80,10 @@ expect export-xyz-lattice grep -q 'Lattice=' run.xyz
 "$sim" -N 300 --strain 6 --frame-every 0.1 -q -o dense.h5
 check rheology 0 "$analyze" rheology dense.h5 --json
 expect rheology-pressure grep -q '"sigma_yy"' out.txt
+# Pressure control failing (g_P far too small: the height oscillates) is a verdict, not a mean.
+"$sim" -N 300 --strain 6 --frame-every 1 --pressure-damping 5 -q -o wobbly.h5
+check rheology-oscillating 0 "$analyze" rheology wobbly.h5 --json
+expect rheology-pressure-not-controlled grep -q '"verdict": "pressure not controlled' out.txt
 check tessellate 0 "$analyze" tessellate dense.h5 -o tess.h5 --json
 expect tessellate-hidden grep -q '"hidden_grains": 0' out.txt
 expect tessellate-field /usr/bin/python3 -c "import h5py,sys; f=h5py.File('tess.h5'); sys.exit(0 if f['particles/disks/local_solid_fraction/value'].shape == f['particles/disks/position/value'].shape[:2] else 1)"

@@ -49,7 +49,7 @@ def frames_of(source, selection):
 
 report = {"spacing": {}, "frames": {}, "cost_vs_N": [], "cost_vs_radius": []}
 for eta in (0, 2):
-    source = os.path.join(options.runs, f"I0.1_eta{eta}.tess.h5")
+    source = os.path.join(options.runs, f"I0.1_eta{eta}.tess.h5")  # N = 1000, strain 20
     last = frames_of(source, "-40:")  # steady state: the last 40 frames (strain 16 to 20)
     report["spacing"][str(eta)] = [
         dict(spacing=s, **correlate(last, "--spacing", str(s), "--fit-min", "0.5"))
