@@ -234,6 +234,12 @@ int run(int argc, char** argv) {
     writer->write(sim->observe());
   }
   const auto& p = sim->parameters();
+  // The start check bounds a binary contact (dt/t_c < 0.419); grains in a dense contact network
+  // have faster modes, and sheared dense runs were measured to diverge from about 0.3 on
+  // (docs/accuracy.md). Warn, because a run may still be short or dilute enough to survive.
+  if (p.time_step > 0.2)
+    std::cerr << "gs-sim: warning: dt/t_c = " << p.time_step
+              << " is above 0.2; dense sheared packings diverge from about 0.3 (docs/accuracy.md)\n";
   const double strain_per_step = sim->scales().shear_rate * sim->scales().dt;
   auto interval = [&](double strain) {
     return std::max<std::int64_t>(1, std::llround(strain / strain_per_step));

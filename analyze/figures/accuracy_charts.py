@@ -78,10 +78,12 @@ if steps:
     for p in steps:
         nu, mu = value(p, "solid_fraction"), value(p, "effective_friction")
         s = p["summary"]
+        outcome = (p.get("rheology", {}).get("verdict", "") if p["exit_code"] == 0
+                   else f"exit {p['exit_code']}: {p['message']}")
         rows.append([f"{arg(p, 'cohesion-number'):g}", f"{arg(p, 'time-step'):g}",
-                     pm(*nu), pm(*mu, 3), f"{s.get('wall_seconds', math.nan):.1f}",
-                     "ok" if p["exit_code"] == 0 else f"exit {p['exit_code']}: {p['message']}"])
-    table(["η", "dt/t_c", "ν", "μ*", "wall s", "outcome"], rows)
+                     pm(*nu), pm(*mu, 3), f"{s.get('steps', 0) / 1e3:.0f}",
+                     f"{s.get('wall_seconds', math.nan):.1f}", outcome])
+    table(["η", "dt/t_c", "ν", "μ*", "10³ steps", "wall s", "outcome"], rows)
     fig, axes = plt.subplots(1, 3, figsize=(9, 2.8))
     for eta, marker in ((0, "o"), (2, "s")):
         ps = [p for p in by_scan.get("dt", []) if arg(p, "cohesion-number") == eta
@@ -96,12 +98,15 @@ if steps:
             ax.errorbar(dts, [value(p, key)[0] - m0 for p in ps],
                         yerr=[value(p, key)[1] for p in ps], marker=marker, capsize=2,
                         label=f"η = {eta}")
-        axes[2].loglog([p["summary"]["wall_seconds"] for p in ps],
-                       [max(abs(value(p, "solid_fraction")[0] - value(ref, "solid_fraction")[0]),
-                            1e-6) for p in ps], marker=marker, label=f"|Δν|, η = {eta}")
+        axes[2].loglog([p["summary"]["steps"] / ref["summary"]["steps"] for p in ps[1:]],
+                       [abs(value(p, "solid_fraction")[0] - value(ref, "solid_fraction")[0])
+                        for p in ps[1:]], marker=marker, label=f"|Δν|, η = {eta}")
+        axes[2].loglog([p["summary"]["steps"] / ref["summary"]["steps"] for p in ps[1:]],
+                       [value(p, "solid_fraction")[1] for p in ps[1:]], ls=":", color="grey",
+                       label="error bar of ν" if eta == 0 else None)
     if restitution:
-        cost = {p: None for p in restitution}
-        ref_wall = {arg(p, "time-step"): p["summary"]["wall_seconds"]
+        ref_steps = max(p["summary"]["steps"] for p in by_scan.get("dt", []))
+        ref_wall = {arg(p, "time-step"): p["summary"]["steps"] / ref_steps
                     for p in by_scan.get("dt", []) if arg(p, "cohesion-number") == 0}
         xs = [ref_wall[d] for d in sorted(restitution) if d in ref_wall]
         ys = [restitution[d] for d in sorted(restitution) if d in ref_wall]
@@ -113,7 +118,7 @@ if steps:
         ax.set_ylabel(label)
         ax.axvline(0.02, color="grey", lw=0.5)
         ax.legend()
-    axes[2].set_xlabel("wall seconds (one core)")
+    axes[2].set_xlabel("cost: steps / steps at dt = t_c/200")
     axes[2].set_ylabel("error")
     axes[2].legend(fontsize=6)
     save(fig, "accuracy_timestep")
@@ -230,12 +235,11 @@ if os.path.exists(path):
     fig, axes = plt.subplots(1, 3, figsize=(9, 2.8))
     for eta, entries in corr["spacing"].items():
         ref = entries[-1]["L_c"]
-        axes[0].loglog([e["seconds"] for e in entries],
-                       [max(abs(e["L_c"] - ref) / ref, 1e-5) for e in entries[:-1]] + [1e-5],
-                       marker="o", label=f"η = {eta}")
-        for e in entries:
-            axes[0].annotate(f"d/{round(1 / e['spacing'])}", (e["seconds"], max(
-                abs(e["L_c"] - ref) / ref, 1e-5)), fontsize=5)
+        fitted = [e for e in entries[:-1] if e["L_c"] is not None]  # d/2: too few points
+        errors = [max(abs(e["L_c"] - ref) / ref, 1e-5) for e in fitted]
+        axes[0].loglog([e["seconds"] for e in fitted], errors, marker="o", label=f"η = {eta}")
+        for e, err in zip(fitted, errors):
+            axes[0].annotate(f"d/{round(1 / e['spacing'])}", (e["seconds"], err), fontsize=5)
     axes[0].set_xlabel("wall seconds (40 frames)")
     axes[0].set_ylabel("|L_c − L_c(d/32)| / L_c")
     axes[0].legend()
