@@ -166,20 +166,24 @@ stiff = sorted(by_scan.get("stiffness", []),
 if stiff:
     print("### Stiffness (N = 1000, I = 0.1, strain 16)\n")
     rows = [[f"{arg(p, 'cohesion-number'):g}", f"{arg(p, 'stiffness'):.0e}",
+             f"{float(p['args'].get('pressure-damping', 50)):g}", f"{arg(p, 'strain'):g}",
              pm(*value(p, "solid_fraction")), pm(*value(p, "effective_friction"), 3),
-             pm(*value(p, "coordination"), 3), f"{p['summary']['wall_seconds']:.0f}"]
-            for p in stiff]
-    table(["η", "k_n/P", "ν", "μ*", "z", "wall s"], rows)
+             pm(*value(p, "coordination"), 3), pm(*value(p, "sigma_yy"), 3),
+             p["rheology"]["verdict"].split(":")[0]] for p in stiff]
+    table(["η", "k_n/P", "g_P", "strain", "ν", "μ*", "z", "⟨σ_yy⟩", "verdict"], rows)
     fig, axes = plt.subplots(1, 3, figsize=(8, 2.6))
-    for eta in sorted({arg(p, "cohesion-number") for p in stiff}):
-        ps = [p for p in stiff if arg(p, "cohesion-number") == eta]
+    # The g_P scaled with sqrt(k_n) (the default 50 at k_n/P = 1e4).
+    scaled = [p for p in stiff if abs(float(p["args"].get("pressure-damping", 50))
+                                      - 50 * math.sqrt(arg(p, "stiffness") / 1e4)) < 0.5]
+    for eta in sorted({arg(p, "cohesion-number") for p in scaled}):
+        ps = [p for p in scaled if arg(p, "cohesion-number") == eta]
         ks = [arg(p, "stiffness") for p in ps]
         for ax, key in zip(axes, ("solid_fraction", "effective_friction", "coordination")):
             ax.errorbar(ks, [value(p, key)[0] for p in ps], yerr=[value(p, key)[1] for p in ps],
                         marker="o", capsize=2, label=f"η = {eta:g}")
     for ax, label in zip(axes, ("ν", "μ*", "z")):
         ax.set_xscale("log")
-        ax.set_xlabel("k_n / P")
+        ax.set_xlabel("k_n / P  (g_P = 50 sqrt(k_n / 10⁴ P))")
         ax.set_ylabel(label)
     axes[0].legend()
     save(fig, "accuracy_stiffness")
@@ -293,3 +297,15 @@ if frames:
     axes[1].set_ylabel("D_p")
     axes[1].legend()
     save(fig, "accuracy_persistence")
+
+# --- tessellation image margin -------------------------------------------------------------
+path = os.path.join(data, "margin_scan.json")
+if os.path.exists(path):
+    with open(path) as f:
+        margins = json.load(f)
+    print("### Tessellation: image margin (40 steady frames, N = 1000)\n")
+    table(["run", "--margin / d", "outcome", "wall s (40 frames)"],
+          [[e["run"], "automatic" if e["margin"] == 0 else f"{e['margin']:g}",
+            (f"verified (margin {e['used_margin']:.2f})" if e["exit_code"] == 0 else
+             "refused: " + e["message"].split(": ", 1)[-1].split(";")[0]),
+            f"{e['seconds']:.2f}" if e["exit_code"] == 0 else "—"] for e in margins])
