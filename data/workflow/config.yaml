@@ -1,8 +1,8 @@
 # The paper's grid (Rognon et al., Figs. 2-4). N and strain: see data/workflow/README.md.
 inertial_numbers: [0.025, 0.05, 0.1, 0.2, 0.3]
 cohesion_numbers: [0, 0.2, 0.5, 1, 1.5, 2, 3]
-grains: 1000
-strain: 20
+grains: 2000
+strain: 40
 frame_every: 0.1
 seed: 1
 threads: 1
