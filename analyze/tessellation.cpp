@@ -80,7 +80,9 @@ void RadicalTessellation::compute(const Frame& frame) {
   }
   // Automatic: start from the margin that served the previous frame (frames of a run are
   // alike, so one insertion usually suffices) and widen to what the failed cells asked for.
-  const double limit = 0.5 * std::min(frame.box.length(), frame.box.height());
+  // Copies come from the rows above and below and three columns each side, which covers a
+  // margin up to min(L, H) whatever δ ∈ [−L/2, L/2) is (3L − L/2 ≥ L + margin).
+  const double limit = std::min(frame.box.length(), frame.box.height());
   double margin = m_auto_margin;
   for (int tries = 0;; ++tries) {
     margin = std::min(margin, limit);
@@ -91,7 +93,7 @@ void RadicalTessellation::compute(const Frame& frame) {
     }
     if (margin >= limit || tries > 8)
       throw InputError("frame at step " + std::to_string(frame.step) + ": cannot verify the " +
-                       "tessellation within half the cell (needs margin " + show(needed) + ")");
+                       "tessellation within a margin of min(L, H) (needs margin " + show(needed) + ")");
     margin = std::max(1.1 * needed, 1.5 * margin);
   }
 }
@@ -112,7 +114,7 @@ double RadicalTessellation::attempt(const Frame& frame, double margin) {
     points.emplace_back(Weighted(Point(r.x, r.y), w), static_cast<std::uint32_t>(k));
     // Images of the rows above and below (shifted by ±δ) and of the columns beside.
     for (int row = -1; row <= 1; ++row)
-      for (int col = -2; col <= 2; ++col) {
+      for (int col = -3; col <= 3; ++col) {
         if (row == 0 && col == 0) continue;
         const Vec2 image{r.x + col * length + row * box.offset(), r.y + row * height};
         if (image.x < -m || image.x > length + m || image.y < -m || image.y > height + m) continue;

@@ -35,7 +35,7 @@ std::vector<double> exact_power_areas(const Frame& frame, double margin) {
   for (std::size_t k = 0; k < frame.size(); ++k) {
     const double w = frame.radius[k] * frame.radius[k];
     for (int row = -1; row <= 1; ++row)
-      for (int col = -2; col <= 2; ++col) {
+      for (int col = -3; col <= 3; ++col) {
         const Vec2 r{frame.position[k].x + col * length + row * box.offset(),
                      frame.position[k].y + row * height};
         if (r.x < -margin || r.x > length + margin || r.y < -margin || r.y > height + margin)

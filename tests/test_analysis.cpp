@@ -215,3 +215,22 @@ TEST(Correlation, EquivalentLeesEdwardsDescriptionsGiveTheSameCurve) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-9) << k;
 }
+
+TEST(Correlation, AFracturedSampleGetsARejectedFitNotALength) {
+  // A dense slab filling the lower half of the cell and a void above it (the fractured samples
+  // of the paper at eta >= 3): the field is a band pattern, F(R) is neither isotropic nor
+  // exponential, and the fit must say so rather than report a length.
+  const Frame slab = test::deposit(400, Box(32.0, 16.0, 0.0), 0.6, 17);
+  Frame f = slab;
+  f.box = Box(32.0, 32.0, 0.0);
+  RadicalTessellation t;
+  t.compute(f);
+  SolidFractionCorrelation c(0.25, 12.0);
+  c.add(f, [&](Vec2 r) { return t.solid_fractions()[t.locate(r)]; });
+  const auto fit = c.fit(0.25, 0.05);
+  EXPECT_FALSE(fit.holds) << "L_c = " << fit.scale << " over " << fit.x_min << " .. " << fit.x_max;
+  EXPECT_NE(fit.verdict, "exponential");
+  EXPECT_GT(c.anisotropy(), 0.05);  // isotropic flows: about 0.005
+  RecordProperty("verdict", fit.verdict);
+  RecordProperty("anisotropy", std::to_string(c.anisotropy()));
+}
