@@ -1,6 +1,7 @@
 // gs-analyze rheology, laws, tessellate, correlate and persistence (SPEC §4).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -385,57 +386,78 @@ int correlate(int argc, char** argv) {
   std::string input, method = "fft";
   double spacing = 0.25, max_radius = 10.0, fit_min = -1.0, margin = 0.0, from_strain = -INFINITY;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
-      "spacing", po::value(&spacing), "grid spacing in d (default d/4)")(
+      "spacing", po::value(&spacing), "grid spacing in d (default d/4; grains: distance bin, default d/10)")(
       "max-radius", po::value(&max_radius), "largest R of F(R), in d")(
-      "fit-min", po::value(&fit_min), "smallest R of the exponential fit (default: one grid spacing)")(
-      "method", po::value(&method), "fft (default) or direct (real-space reference)")(
+      "fit-min", po::value(&fit_min),
+      "smallest R of the exponential fit (default: one grid spacing; grains: 1 d, past the contact peak)")(
+      "method", po::value(&method),
+      "fft (default), direct (real-space sum on the same grid) or grains (grain pairs, no grid)")(
       "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")(
       "from-strain", po::value(&from_strain), "use only frames at this strain or later (skip the transient)")(
       "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
-  if (!parse(argc, argv, "gs-analyze correlate RUN [--spacing S] [--method fft|direct]\n\n"
+  if (!parse(argc, argv, "gs-analyze correlate RUN [--spacing S] [--method fft|direct|grains]\n\n"
                          "Autocorrelation F(R) of the local solid fraction field, frame-averaged "
                          "and radially averaged, and the correlation length L_c of an exponential fit.",
              options, positional, vm))
     return exit_ok;
-  if (method != "fft" && method != "direct")
-    throw UsageError("--method must be fft or direct; got '" + method + "'");
+  if (method != "fft" && method != "direct" && method != "grains")
+    throw UsageError("--method must be fft, direct or grains; got '" + method + "'");
+  const bool grains = method == "grains";
+  if (grains && !vm.count("spacing")) spacing = 0.1;
   auto reader = open_reader(input);
-  SolidFractionCorrelation correlation(spacing, max_radius,
-                                       method == "fft" ? SolidFractionCorrelation::Method::fft
-                                                       : SolidFractionCorrelation::Method::direct);
+  std::optional<SolidFractionCorrelation> field;
+  std::optional<GrainCorrelation> pairs;
+  if (grains)
+    pairs.emplace(spacing, max_radius);
+  else
+    field.emplace(spacing, max_radius,
+                  method == "fft" ? SolidFractionCorrelation::Method::fft
+                                  : SolidFractionCorrelation::Method::direct);
   RadicalTessellation tessellation(margin);
   while (auto record = reader->next()) {
     const auto* frame = std::get_if<Frame>(&*record);
     if (!frame || frame->strain < from_strain) continue;
+    // ν_i from an upstream `tessellate` is used as given; else (and for the grid methods'
+    // cells) our own tessellation.
+    if (grains && !frame->local_solid_fraction.empty()) {
+      frame->validate();
+      pairs->add(*frame, frame->local_solid_fraction);
+      continue;
+    }
     tessellation.compute(*frame);
-    // ν_i from an upstream `tessellate` is used as given; the cells come from our own pass.
     const std::vector<double>& nu =
         frame->local_solid_fraction.empty() ? tessellation.solid_fractions() : frame->local_solid_fraction;
-    correlation.add(*frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
+    if (grains)
+      pairs->add(*frame, nu);
+    else
+      field->add(*frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
   }
   report_tail(*reader);
-  if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
-  const auto fit = correlation.fit(fit_min >= 0 ? fit_min : spacing);
-  const auto radii = correlation.radii();
-  const auto values = correlation.values();
+  const std::size_t frames = grains ? pairs->frames() : field->frames();
+  if (frames == 0) throw InputError(reader->source() + ": no frame to correlate");
+  const double fit_from = fit_min >= 0 ? fit_min : (grains ? 1.0 : spacing);
+  const auto fit = grains ? pairs->fit(fit_from) : field->fit(fit_from);
+  const auto radii = grains ? pairs->radii() : field->radii();
+  const auto values = grains ? pairs->values() : field->values();
+  const double anisotropy = grains ? NAN : field->anisotropy();
   if (vm.count("json")) {
     std::cout << Json()
-                     .number("frames", double(correlation.frames()))
+                     .number("frames", double(frames))
                      .text("method", method)
                      .number("spacing", spacing)
                      .array("R", radii)
                      .array("F", values)
-                     .number("anisotropy", correlation.anisotropy())
+                     .number("anisotropy", anisotropy)
                      .raw("correlation_length", fit_json(fit))
                      .str()
               << "\n";
     return exit_ok;
   }
-  std::cout << "# frames " << correlation.frames() << ", method " << method << ", spacing "
-            << spacing << ", anisotropy " << correlation.anisotropy() << "\n# ";
+  std::cout << "# frames " << frames << ", method " << method << ", spacing "
+            << spacing << ", anisotropy " << anisotropy << "\n# ";
   print_fit(std::cout, "L_c", fit);
   std::cout << "# R F(R)\n" << std::setprecision(6);
   for (std::size_t k = 0; k < radii.size(); ++k) std::cout << radii[k] << " " << values[k] << "\n";

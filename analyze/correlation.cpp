@@ -154,4 +154,69 @@ ExponentialFit SolidFractionCorrelation::fit(double fit_min, double floor) const
   return fit_exponential(radii(), values(), fit_min, m_max_radius, floor, false);
 }
 
+GrainCorrelation::GrainCorrelation(double bin, double max_radius) : m_bin(bin), m_max_radius(max_radius) {
+  if (!(bin > 0)) throw UsageError("--spacing (the distance bin) must be > 0; got " + show(bin));
+  if (!(max_radius > bin)) throw UsageError("--max-radius must exceed the bin; got " + show(max_radius));
+  const auto bins = static_cast<std::size_t>(std::ceil(max_radius / bin));
+  m_sum.assign(bins, 0.0);
+  m_count.assign(bins, 0.0);
+}
+
+void GrainCorrelation::add(const Frame& frame, const std::vector<double>& nu) {
+  const std::size_t n = frame.size();
+  if (nu.size() != n)
+    throw InputError("frame at step " + std::to_string(frame.step) + ": " + std::to_string(nu.size()) +
+                     " local solid fractions for " + std::to_string(n) + " grains");
+  double mean = 0.0;
+  for (double v : nu) mean += v;
+  mean /= double(n);
+  std::vector<double> delta(n);
+  double variance = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    delta[k] = nu[k] - mean;
+    variance += delta[k] * delta[k];
+  }
+  variance /= double(n);
+  if (!(variance > 0)) return;  // a uniform field has no fluctuation to correlate
+  const Box& box = frame.box;
+  const double reach = std::min(m_max_radius, 0.5 * std::min(box.length(), box.height()));
+  const double reach2 = reach * reach, inverse_bin = 1.0 / m_bin;
+  const std::size_t bins = m_sum.size();
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Vec2 dr = box.minimum_image(frame.position[j] - frame.position[i]);
+      const double r2 = norm2(dr);
+      if (r2 >= reach2) continue;
+      const auto b = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
+      if (b >= bins) continue;
+      sum[b] += delta[i] * delta[j];
+      count[b] += 1.0;
+    }
+  for (std::size_t b = 0; b < bins; ++b)
+    if (count[b] > 0) {
+      m_sum[b] += sum[b] / (count[b] * variance);
+      m_count[b] += 1.0;
+    }
+  ++m_frames;
+}
+
+std::vector<double> GrainCorrelation::radii() const {
+  std::vector<double> r{0.0};
+  for (std::size_t b = 0; b < m_sum.size(); ++b)
+    if (m_count[b] > 0) r.push_back((double(b) + 0.5) * m_bin);
+  return r;
+}
+
+std::vector<double> GrainCorrelation::values() const {
+  std::vector<double> v{1.0};
+  for (std::size_t b = 0; b < m_sum.size(); ++b)
+    if (m_count[b] > 0) v.push_back(m_sum[b] / m_count[b]);
+  return v;
+}
+
+ExponentialFit GrainCorrelation::fit(double fit_min, double floor) const {
+  return fit_exponential(radii(), values(), fit_min, m_max_radius, floor, false);
+}
+
 }  // namespace gs::analyze

@@ -43,4 +43,31 @@ class SolidFractionCorrelation {
   std::vector<double> m_sum, m_count, m_sum_x, m_count_x, m_sum_y, m_count_y;
 };
 
+/// The grain-pair estimator, free of any grid: F(R) = ⟨δν_i δν_j⟩ over pairs of grains whose
+/// centres are R apart (minimum image), divided by ⟨δν_i²⟩, per frame, then frame-averaged.
+/// δν_i = ν_i − the frame's mean over grains. F(0) = 1 is the self term; pairs start at the
+/// contact distance, so F(R) shows the peak at R ≈ d the paper describes before its decay.
+/// Lags are kept below half the smaller cell side, where the minimum image is unique.
+class GrainCorrelation {
+ public:
+  /// bin: width of the distance bins in d; max_radius: largest R.
+  GrainCorrelation(double bin, double max_radius);
+
+  /// Adds one frame with its per-grain ν_i (the size of the frame).
+  void add(const Frame& frame, const std::vector<double>& nu);
+
+  std::size_t frames() const { return m_frames; }
+  /// 0 (the self term), then the centres of the bins that received pairs.
+  std::vector<double> radii() const;
+  std::vector<double> values() const;
+  /// F(R) ≈ A exp(−R / L_c) over [fit_min, R where F < floor], amplitude free (the peak at d
+  /// sits above the self term's line).
+  ExponentialFit fit(double fit_min, double floor = 0.05) const;
+
+ private:
+  double m_bin, m_max_radius;
+  std::size_t m_frames = 0;
+  std::vector<double> m_sum, m_count;
+};
+
 }  // namespace gs::analyze

@@ -234,3 +234,27 @@ TEST(Correlation, AFracturedSampleGetsARejectedFitNotALength) {
   RecordProperty("verdict", fit.verdict);
   RecordProperty("anisotropy", std::to_string(c.anisotropy()));
 }
+
+TEST(Correlation, GrainPairEstimatorSeesSmoothFieldsAndIgnoresNoise) {
+  const Frame f = test::deposit(900, Box(40.0, 38.0, 5.0), 0.5, 23);
+  // A smooth field along x (wavelength L): neighbours carry nearly the same value, so F(R)
+  // follows the radial average of cos(2πR_x/L), close to 1 at a grain diameter.
+  std::vector<double> smooth(f.size()), noise(f.size());
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.6, 0.9);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    smooth[k] = 0.75 + 0.1 * std::cos(2 * std::numbers::pi * f.position[k].x / 40.0);
+    noise[k] = u(rng);
+  }
+  GrainCorrelation a(0.25, 6.0), b(0.25, 6.0);
+  a.add(f, smooth);
+  b.add(f, noise);
+  const auto r = a.radii(), fa = a.values(), fb = b.values();
+  ASSERT_EQ(fa.front(), 1.0);
+  for (std::size_t k = 1; k < r.size(); ++k) {
+    if (r[k] > 1.0 && r[k] < 2.0) EXPECT_GT(fa[k], 0.9) << r[k];  // cos(2π 2/40) = 0.95
+    EXPECT_LT(std::abs(fb[k]), 0.1) << r[k];  // independent values: no correlation beyond noise
+  }
+  EXPECT_THROW(a.add(f, std::vector<double>(3, 0.7)), InputError);
+  EXPECT_THROW(GrainCorrelation(0.0, 5.0), UsageError);
+}
