@@ -44,3 +44,8 @@ set_tests_properties(validate.pressure_control PROPERTIES LABELS validate TIMEOU
 add_test(NAME integration.campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(integration.campaign PROPERTIES LABELS integration TIMEOUT 900
                      ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The accuracy charts and tables are regenerated from the committed data/accuracy alone.
+add_test(NAME integration.accuracy_charts
+         COMMAND bash -c "out=$(mktemp -d) && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/analyze/figures/accuracy_charts.py ${PROJECT_SOURCE_DIR}/data/accuracy $out > $out/tables.md && for c in timestep size stiffness pressure correlation persistence; do test -s $out/accuracy_$c.png && test -s $out/accuracy_$c.pdf || exit 1; done && grep -q '| 16000 |' $out/tables.md && rm -rf $out")
+set_tests_properties(integration.accuracy_charts PROPERTIES LABELS integration TIMEOUT 120)
