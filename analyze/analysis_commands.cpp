@@ -167,15 +167,15 @@ Rheology rheology_of(const std::string& path) {
   const double span = o.back().strain - r.steady_strain;
   if (r.steady_samples < 64 || span < 0.25 * (o.back().strain - o.front().strain)) {
     r.verdict = "not steady: only " + std::to_string(r.steady_samples) + " samples over strain " +
-                show(span) + " after the transient; run longer";
+                brief(span) + " after the transient; run longer";
   } else if (std::abs(r.pressure.mean - 1.0) > 3.0 * r.pressure.error + 0.02) {
-    r.verdict = "pressure not controlled: <sigma_yy> = " + show(r.pressure.mean) + " ± " +
-                show(r.pressure.error);
+    r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
+                brief(r.pressure.error);
   } else if (r.pressure.error > 0.1) {
     // An oscillating cell height gives a mean near P with an error bar so wide that it cannot
     // tell (g_P too small for the stiffness): not a controlled pressure either.
-    r.verdict = "pressure not controlled: <sigma_yy> = " + show(r.pressure.mean) + " ± " +
-                show(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell; " +
+    r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
+                brief(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell; " +
                 "raise --pressure-damping)";
   } else {
     r.steady = true;
@@ -279,7 +279,7 @@ int laws(int argc, char** argv) {
     auto verdict = [&](const LineFit& f) {
       if (f.points < 3) return std::string("fit rejected: fewer than 3 steady runs");
       if (!(f.reduced_chi2 <= max_chi2))
-        return "law fails: reduced chi^2 " + show(f.reduced_chi2) + " > " + show(max_chi2);
+        return "law fails: reduced chi^2 " + brief(f.reduced_chi2) + " > " + brief(max_chi2);
       return std::string("linear law holds");
     };
     groups.push_back(Json()

@@ -66,7 +66,7 @@ ExponentialFit fit_exponential(const std::vector<double>& x, const std::vector<d
   }
   f.points = xs.size();
   if (xs.empty()) {
-    f.verdict = "fit rejected: no point above the floor " + show(floor) + " in the range";
+    f.verdict = "fit rejected: no point above the floor " + brief(floor) + " in the range";
     return f;
   }
   f.x_min = xs.front();
@@ -102,7 +102,7 @@ ExponentialFit fit_exponential(const std::vector<double>& x, const std::vector<d
   f.residual = std::sqrt(rss / n);
   f.amplitude = std::exp(intercept);
   if (!(slope < 0)) {
-    f.verdict = "fit rejected: the curve does not decay (slope " + show(slope) + ")";
+    f.verdict = "fit rejected: the curve does not decay (slope " + brief(slope) + ")";
     return f;
   }
   f.scale = -1.0 / slope;
@@ -118,13 +118,13 @@ ExponentialFit fit_exponential(const std::vector<double>& x, const std::vector<d
   first /= double(half);
   second /= double(xs.size() - half);
   if (f.residual > max_residual) {
-    f.verdict = "fit rejected: RMS residual of ln y " + show(f.residual) + " > " + show(max_residual) +
+    f.verdict = "fit rejected: RMS residual of ln y " + brief(f.residual) + " > " + brief(max_residual) +
                 " (not exponential)";
     return f;
   }
   if (std::abs(first - second) > max_residual) {
-    f.verdict = "fit rejected: ln y is curved (half-range residuals " + show(first) + ", " +
-                show(second) + ")";
+    f.verdict = "fit rejected: ln y is curved (half-range residuals " + brief(first) + ", " +
+                brief(second) + ")";
     return f;
   }
   f.holds = true;

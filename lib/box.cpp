@@ -13,6 +13,12 @@ std::string show(double value) {
   return buffer;
 }
 
+std::string brief(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  return buffer;
+}
+
 Box::Box(double length, double height, double offset) : m_length(length), m_height(height) {
   if (!(length > 0) || !std::isfinite(length))
     throw UsageError("Box requires L > 0; got L = " + show(length));

@@ -20,5 +20,7 @@ class UsageError : public std::runtime_error {
 
 /// Renders a double with full precision for error messages, so the offending value is exact.
 std::string show(double value);
+/// Renders a measured value with 4 significant digits, for verdicts and reports.
+std::string brief(double value);
 
 }  // namespace gs
