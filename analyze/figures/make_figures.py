@@ -14,7 +14,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.collections import PatchCollection
 import numpy as np
+
+from measures import strain_to_one_over_e
 
 path, out = sys.argv[1], sys.argv[2]
 os.makedirs(out, exist_ok=True)
@@ -40,22 +43,30 @@ with h5py.File(path, "r") as f:
     for ax, s in zip(axes[0], snaps):
         x, r, nu = s["position"][:], s["radius"][:], s["local_solid_fraction"][:]
         (L, _), (delta, H) = s["edges"][:]
-        images = [(u * L + v * delta, v * H) for u in (-1, 0, 1) for v in (-1, 0, 1)]
+        images = [(u * L + v * delta, v * H) for u in (-2, -1, 0, 1, 2) for v in (-1, 0, 1)]
         px = np.concatenate([x + np.array(shift) for shift in images])
         pr = np.tile(r, len(images))
         pv = np.tile(nu, len(images))
+        # Only copies near the cell can own a grid point of it (power cells of dense frames
+        # are a few d across), and each band of rows only needs the copies near the band.
+        reach = 4.0
+        near = (px[:, 0] > -reach) & (px[:, 0] < L + reach) & (px[:, 1] > -reach) & (px[:, 1] < H + reach)
+        px, pr, pv = px[near], pr[near], pv[near]
         nx, ny = 360, max(60, int(360 * H / L))
-        gx, gy = np.meshgrid((np.arange(nx) + 0.5) * L / nx, (np.arange(ny) + 0.5) * H / ny)
-        points = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        owner = np.empty(len(points), dtype=int)
-        for start in range(0, len(points), 4096):
-            chunk = points[start:start + 4096]
-            power = ((chunk[:, None, :] - px[None, :, :]) ** 2).sum(-1) - pr[None, :] ** 2
-            owner[start:start + 4096] = power.argmin(1)
-        field = pv[owner].reshape(ny, nx)
+        gx = (np.arange(nx) + 0.5) * L / nx
+        gy = (np.arange(ny) + 0.5) * H / ny
+        field = np.empty((ny, nx))
+        band = max(1, int(ny * reach / H))
+        for j0 in range(0, ny, band):
+            rows = gy[j0:j0 + band]
+            sel = (px[:, 1] > rows[0] - reach) & (px[:, 1] < rows[-1] + reach)
+            qx, qr, qv = px[sel], pr[sel], pv[sel]
+            points = np.stack(np.meshgrid(gx, rows), axis=-1).reshape(-1, 2)
+            power = ((points[:, None, :] - qx[None, :, :]) ** 2).sum(-1) - qr[None, :] ** 2
+            field[j0:j0 + len(rows)] = qv[power.argmin(1)].reshape(len(rows), nx)
         image = ax.imshow(field, origin="lower", extent=(0, L, 0, H), cmap="viridis", vmin=0.5, vmax=0.95)
-        for k in range(len(r)):
-            ax.add_patch(plt.Circle(x[k], r[k], fill=False, lw=0.3, color="k"))
+        ax.add_collection(PatchCollection([plt.Circle(c, rad) for c, rad in zip(x, r)],
+                                          facecolor="none", edgecolor="k", linewidths=0.3))
         ax.set_aspect("equal")
         ax.set_xlim(0, L)
         ax.set_ylim(0, H)
@@ -87,9 +98,14 @@ with h5py.File(path, "r") as f:
 
     reference = min(inertials, key=lambda i: abs(i - 0.1))
 
-    def curves_and_scales(name, group, x, y, xlabel, ylabel, scale_label, title):
-        """(a) the curves of every eta at I ~ 0.1, (b) the fitted scale against eta per I."""
-        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    def curves_and_scales(name, group, x, y, xlabel, ylabel, scale_label, title, extra=None):
+        """(a) the curves of every eta at I ~ 0.1, (b) the fitted scale against eta per I,
+        (c) optionally extra(axes) beside them."""
+        if extra:
+            fig, (a, b, c) = plt.subplots(1, 3, figsize=(15, 4))
+            extra(c)
+        else:
+            fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
         for i, e, g in sorted(runs, key=lambda t: t[1]):
             if i == reference:
                 X, Y = g[f"{group}/{x}"][:], g[f"{group}/{y}"][:]
@@ -106,6 +122,16 @@ with h5py.File(path, "r") as f:
 
     curves_and_scales("fig3", "correlation", "R", "F", "R / d", "F(R)", "L_c / d",
                       "correlation length")
+    def one_over_e(ax):
+        """The strain at which P falls to 1/e, first drop included (docs/validation.md)."""
+        for i in inertials:
+            sel = sorted((e, g) for ii, e, g in runs if ii == i)
+            ax.plot([e for e, _ in sel], [strain_to_one_over_e(g["persistence/D"][:],
+                                                               g["persistence/P"][:])
+                                          for _, g in sel], "o-", label=f"I = {i:g}")
+        ax.set(xlabel="η", ylabel="D at which P = 1/e", title="(c) persistence with the first drop")
+        ax.legend(fontsize=7)
+
     curves_and_scales("fig4", "persistence", "D", "P", "D = γ̇T", "P(D)", "D_p",
-                      "persistence strain")
+                      "tail decay strain", extra=one_over_e)
 print("figures written to", out)

@@ -7,6 +7,8 @@ import sys
 import h5py
 import numpy as np
 
+from measures import mean_persistence, strain_to_one_over_e
+
 
 def fmt(value, error=None, digits=3):
     if value is None or not np.isfinite(value):
@@ -25,7 +27,7 @@ with h5py.File(sys.argv[1], "r") as f:
             if "rejected" in str(g[f"{law}_verdict"]):
                 for k in keys:
                     g[k] = g[k + "_error"] = np.nan
-        print(f"| {g['cohesion_number']:g} | {fmt(g['nu_max'], g['nu_max_error'])} | {fmt(g['a'], g['a_error'])} "
+        print(f"| {g['cohesion_number']:g} | {fmt(g['nu_max'], g['nu_max_error'], 4)} | {fmt(g['a'], g['a_error'])} "
               f"| {g['dilatancy_verdict']} (χ²/dof {g['dilatancy_reduced_chi2']:.1f}) "
               f"| {fmt(g['mu_min'], g['mu_min_error'])} | {fmt(g['b'], g['b_error'])} "
               f"| {g['friction_verdict']} (χ²/dof {g['friction_reduced_chi2']:.1f}) | {g['runs']:g} |")
@@ -46,9 +48,28 @@ with h5py.File(sys.argv[1], "r") as f:
                     cells.append("")
                 elif key is not None:
                     v, err = g.attrs[key]
-                    cells.append(fmt(v, err) + ("" if g.attrs["steady"] else " (not steady)"))
+                    cells.append(fmt(v, err, 4 if key == "solid_fraction" else 3) +
+                                 ("" if g.attrs["steady"] else " (not steady)"))
                 else:
                     a = g[group].attrs
                     cells.append(fmt(a["scale"], a["scale_error"], 2) if a["holds"] else "— (" + str(a["verdict"])[:40] + ")")
             print(f"| {e:g} | " + " | ".join(cells) + " |")
         print()
+
+    # Persistence measured three ways from the stored P(D): the decay scale D_p of the tail, the
+    # strain D_1/e at which P first falls below 1/e (the first drop included), and the mean
+    # persistence strain, the integral of P over the stored lags.
+    print("Persistence by run: amplitude A of the tail A exp(−D/D_p), D_1/e and ∫P dD "
+          "(D ≤ 4) (rows η, columns I):\n")
+    print("| η \\ I | " + " | ".join(f"{i:g}" for i in inertials) + " |")
+    print("|---|" + "---|" * len(inertials))
+    for e in etas:
+        cells = []
+        for i in inertials:
+            g = next((g for ii, ee, g in runs if ii == i and ee == e), None)
+            d, p = g["persistence/D"][:], g["persistence/P"][:]
+            d_e, integral = strain_to_one_over_e(d, p), mean_persistence(d, p)
+            amplitude = g["persistence"].attrs["amplitude"]
+            cells.append(f"{amplitude:.2f} / {d_e:.2f} / {integral:.2f}")
+        print(f"| {e:g} | " + " | ".join(cells) + " |")
+    print()
