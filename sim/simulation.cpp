@@ -365,7 +365,9 @@ void Simulation::compute_forces(bool kick) {
   // threads.
 #pragma omp parallel for schedule(static) reduction(|| : diverged)
   for (std::size_t block = 0; block < pair_blocks; ++block) {
-    auto& stress = m_partial[block];
+    // Summed in registers and stored once per block: the same order of additions as before,
+    // without a store per pair (and no cache line shared between threads' blocks).
+    std::array<double, 4> stress{0.0, 0.0, 0.0, 0.0};
     const std::size_t end = std::min(pairs, (block + 1) * reduction_block);
     for (std::size_t p = block * reduction_block; p < end; ++p) {
       const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
@@ -421,6 +423,7 @@ void Simulation::compute_forces(bool kick) {
           h > 0.5 * std::min(m_radius[i], m_radius[j]))
         diverged = true;
     }
+    m_partial[block] = stress;
   }
   if (diverged) {
     for (std::size_t p = 0; p < pairs; ++p) {
@@ -438,7 +441,7 @@ void Simulation::compute_forces(bool kick) {
   const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
 #pragma omp parallel for schedule(static)
   for (std::size_t block = 0; block < grain_blocks; ++block) {
-    auto& stress = m_partial[pair_blocks + block];
+    std::array<double, 4> stress{0.0, 0.0, 0.0, 0.0};
     const std::size_t end = std::min(n, (block + 1) * reduction_block);
     for (std::size_t k = block * reduction_block; k < end; ++k) {
       Vec2 f{};
@@ -462,6 +465,7 @@ void Simulation::compute_forces(bool kick) {
       stress[0] += m * dv.x * dv.x; stress[1] += m * dv.x * dv.y;
       stress[2] += m * dv.y * dv.x; stress[3] += m * dv.y * dv.y;
     }
+    m_partial[pair_blocks + block] = stress;
   }
   double contact[4] = {0, 0, 0, 0}, total[4] = {0, 0, 0, 0};
   for (std::size_t b = 0; b < m_partial.size(); ++b)
