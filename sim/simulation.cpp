@@ -363,7 +363,12 @@ void Simulation::compute_forces(bool kick) {
   bool diverged = false;
   // Pair forces, in fixed blocks so that the contact stress sums the same way on any number of
   // threads.
-#pragma omp parallel for schedule(static) reduction(|| : diverged)
+  // One parallel region for both loops: at N = 1000 a step lasts tens of microseconds, and
+  // each fork and join costs a measurable part of it.
+  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
+#pragma omp parallel reduction(|| : diverged)
+  {
+#pragma omp for schedule(static)
   for (std::size_t block = 0; block < pair_blocks; ++block) {
     // Summed in registers and stored once per block: the same order of additions as before,
     // without a store per pair (and no cache line shared between threads' blocks).
@@ -425,21 +430,9 @@ void Simulation::compute_forces(bool kick) {
     }
     m_partial[block] = stress;
   }
-  if (diverged) {
-    for (std::size_t p = 0; p < pairs; ++p) {
-      const std::uint32_t i = m_original[m_pair_i[p]], j = m_original[m_pair_j[p]];
-      if (!std::isfinite(m_pair_fn[p]) || !std::isfinite(m_pair_ft[p]))
-        throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
-                                     std::to_string(j));
-      if (m_pair_h[p] > 0.5 * std::min(m_radius[m_pair_i[p]], m_radius[m_pair_j[p]]))
-        throw Divergence(m_step, "overlap " + show(m_pair_h[p]) + " between grains " +
-                                     std::to_string(i) + " and " + std::to_string(j) +
-                                     " exceeds half the smaller radius (time step too large?)");
-    }
-  }
-  // Per-grain sums in pair order, the closing half kick, and the kinetic stress.
-  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
-#pragma omp parallel for schedule(static)
+  // Per-grain sums in pair order, the closing half kick, and the kinetic stress (after the
+  // pair loop's implicit barrier, in the same parallel region).
+#pragma omp for schedule(static)
   for (std::size_t block = 0; block < grain_blocks; ++block) {
     std::array<double, 4> stress{0.0, 0.0, 0.0, 0.0};
     const std::size_t end = std::min(n, (block + 1) * reduction_block);
@@ -466,6 +459,19 @@ void Simulation::compute_forces(bool kick) {
       stress[2] += m * dv.y * dv.x; stress[3] += m * dv.y * dv.y;
     }
     m_partial[pair_blocks + block] = stress;
+  }
+  }  // omp parallel
+  if (diverged) {
+    for (std::size_t p = 0; p < pairs; ++p) {
+      const std::uint32_t i = m_original[m_pair_i[p]], j = m_original[m_pair_j[p]];
+      if (!std::isfinite(m_pair_fn[p]) || !std::isfinite(m_pair_ft[p]))
+        throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
+                                     std::to_string(j));
+      if (m_pair_h[p] > 0.5 * std::min(m_radius[m_pair_i[p]], m_radius[m_pair_j[p]]))
+        throw Divergence(m_step, "overlap " + show(m_pair_h[p]) + " between grains " +
+                                     std::to_string(i) + " and " + std::to_string(j) +
+                                     " exceeds half the smaller radius (time step too large?)");
+    }
   }
   double contact[4] = {0, 0, 0, 0}, total[4] = {0, 0, 0, 0};
   for (std::size_t b = 0; b < m_partial.size(); ++b)
