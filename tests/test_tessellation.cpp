@@ -14,6 +14,21 @@ namespace {
 
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
+/// Equal disks of radius 0.5 on a side × side square lattice of pitch 1.5 filling its cell.
+Frame square_lattice(int side) {
+  Frame f = test::deposit(0, Box(1.5 * side, 1.5 * side, 0.0), 0.5, 1);
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      f.position.push_back({1.5 * i + 0.75, 1.5 * j + 0.75});
+      f.velocity.push_back({});
+      f.angular_velocity.push_back(0.0);
+      f.radius.push_back(0.5);
+      f.mass.push_back(1.0);
+      f.id.push_back(i * side + j);
+    }
+  return f;
+}
+
 }  // namespace
 
 TEST(Tessellation, AreasSumToBoxAreaUnderShear) {
@@ -41,16 +56,7 @@ TEST(Tessellation, CellAreasMatchBruteForcePowerCells) {
 }
 
 TEST(Tessellation, EqualDisksOnASquareLatticeHaveSquareCells) {
-  Frame f = test::deposit(0, Box(12.0, 12.0, 0.0), 0.5, 1);
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j) {
-      f.position.push_back({1.5 * i + 0.75, 1.5 * j + 0.75});
-      f.velocity.push_back({});
-      f.angular_velocity.push_back(0.0);
-      f.radius.push_back(0.5);
-      f.mass.push_back(1.0);
-      f.id.push_back(i * 8 + j);
-    }
+  const Frame f = square_lattice(8);
   RadicalTessellation t;
   t.compute(f);
   for (std::size_t k = 0; k < f.size(); ++k) {
@@ -141,17 +147,7 @@ TEST(Tessellation, InexactConstructionsAgreeWithExactOnes) {
     for (std::size_t k = 0; k < f.size(); ++k)
       EXPECT_NEAR(t.areas()[k], exact[k], 1e-12 * exact[k]) << "grain " << k;
   }
-  Frame lattice = test::deposit(0, Box(9.0, 9.0, 0.0), 0.5, 1);
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) {
-      lattice.position.push_back({1.5 * i + 0.75, 1.5 * j + 0.75});
-      lattice.velocity.push_back({});
-      lattice.angular_velocity.push_back(0.0);
-      lattice.radius.push_back(0.5);
-      lattice.mass.push_back(1.0);
-      lattice.id.push_back(i * 6 + j);
-    }
-  for (double area : gs::analyze::exact_power_areas(lattice)) EXPECT_EQ(area, 2.25);
+  for (double area : gs::analyze::exact_power_areas(square_lattice(6))) EXPECT_EQ(area, 2.25);
 }
 
 TEST(Tessellation, CoincidentCentresHideOneGrainAndKeepTheAreaSum) {

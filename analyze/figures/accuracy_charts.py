@@ -32,6 +32,15 @@ def value(point, key):
     return (r[key]["mean"], r[key]["error"]) if key in r else (math.nan, math.nan)
 
 
+def load_optional(name):
+    """The JSON data/accuracy/NAME, or None when that scan was not run."""
+    path = os.path.join(data, name)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
 def save(fig, name):
     fig.tight_layout()
     for ext in ("png", "pdf"):
@@ -206,10 +215,8 @@ if damping:
     save(fig, "accuracy_pressure")
 
 # --- correlation ---------------------------------------------------------------------------
-path = os.path.join(data, "correlation_scan.json")
-if os.path.exists(path):
-    with open(path) as f:
-        corr = json.load(f)
+corr = load_optional("correlation_scan.json")
+if corr:
     print("### Correlation: grid spacing (I = 0.1, last 40 frames, fit from R = 0.5 d)\n")
     rows = []
     for eta, entries in corr["spacing"].items():
@@ -299,10 +306,8 @@ if frames:
     save(fig, "accuracy_persistence")
 
 # --- tessellation image margin -------------------------------------------------------------
-path = os.path.join(data, "margin_scan.json")
-if os.path.exists(path):
-    with open(path) as f:
-        margins = json.load(f)
+margins = load_optional("margin_scan.json")
+if margins:
     print("### Tessellation: image margin (40 steady frames, N = 1000)\n")
     table(["run", "--margin / d", "outcome", "wall s (40 frames)"],
           [[e["run"], "automatic" if e["margin"] == 0 else f"{e['margin']:g}",

@@ -35,41 +35,44 @@ with h5py.File(sys.argv[1], "r") as f:
     runs = [(g.attrs["inertial_number"], g.attrs["cohesion_number"], g) for g in f["runs"].values()]
     inertials = sorted({i for i, _, _ in runs})
     etas = sorted({e for _, e, _ in runs})
-    for title, key, group in (("ν", "solid_fraction", None), ("μ*", "effective_friction", None),
-                              ("L_c / d", None, "correlation"), ("D_p", None, "persistence")):
-        print(f"{title} by run (rows η, columns I; — where the run is not steady or the fit is rejected):\n")
+
+    def grid(title, cell):
+        """A table with rows η and columns I; cell(group) renders one run ('' if missing)."""
+        print(title + " (rows η, columns I):\n")
         print("| η \\ I | " + " | ".join(f"{i:g}" for i in inertials) + " |")
         print("|---|" + "---|" * len(inertials))
         for e in etas:
-            cells = []
-            for i in inertials:
-                g = next((g for ii, ee, g in runs if ii == i and ee == e), None)
-                if g is None:
-                    cells.append("")
-                elif key is not None:
-                    v, err = g.attrs[key]
-                    cells.append(fmt(v, err, 4 if key == "solid_fraction" else 3) +
-                                 ("" if g.attrs["steady"] else " (not steady)"))
-                else:
-                    a = g[group].attrs
-                    cells.append(fmt(a["scale"], a["scale_error"], 2) if a["holds"] else "— (" + str(a["verdict"])[:40] + ")")
-            print(f"| {e:g} | " + " | ".join(cells) + " |")
+            groups = [next((g for ii, ee, g in runs if ii == i and ee == e), None) for i in inertials]
+            print(f"| {e:g} | " + " | ".join("" if g is None else cell(g) for g in groups) + " |")
         print()
+
+    def average(key):
+        def cell(g):
+            v, err = g.attrs[key]
+            return (fmt(v, err, 4 if key == "solid_fraction" else 3) +
+                    ("" if g.attrs["steady"] else " (not steady)"))
+        return cell
+
+    def scale(group):
+        def cell(g):
+            a = g[group].attrs
+            return (fmt(a["scale"], a["scale_error"], 2) if a["holds"]
+                    else "— (" + str(a["verdict"])[:40] + ")")
+        return cell
+
+    rejected = "; — where the run is not steady or the fit is rejected"
+    grid("ν by run" + rejected, average("solid_fraction"))
+    grid("μ* by run" + rejected, average("effective_friction"))
+    grid("L_c / d by run" + rejected, scale("correlation"))
+    grid("D_p by run" + rejected, scale("persistence"))
 
     # Persistence measured three ways from the stored P(D): the decay scale D_p of the tail, the
     # strain D_1/e at which P first falls below 1/e (the first drop included), and the mean
     # persistence strain, the integral of P over the stored lags.
-    print("Persistence by run: amplitude A of the tail A exp(−D/D_p), D_1/e and ∫P dD "
-          "(D ≤ 4) (rows η, columns I):\n")
-    print("| η \\ I | " + " | ".join(f"{i:g}" for i in inertials) + " |")
-    print("|---|" + "---|" * len(inertials))
-    for e in etas:
-        cells = []
-        for i in inertials:
-            g = next((g for ii, ee, g in runs if ii == i and ee == e), None)
-            d, p = g["persistence/D"][:], g["persistence/P"][:]
-            d_e, integral = strain_to_one_over_e(d, p), mean_persistence(d, p)
-            amplitude = g["persistence"].attrs["amplitude"]
-            cells.append(f"{amplitude:.2f} / {d_e:.2f} / {integral:.2f}")
-        print(f"| {e:g} | " + " | ".join(cells) + " |")
-    print()
+    def persistence(g):
+        d, p = g["persistence/D"][:], g["persistence/P"][:]
+        return (f"{g['persistence'].attrs['amplitude']:.2f} / {strain_to_one_over_e(d, p):.2f} / "
+                f"{mean_persistence(d, p):.2f}")
+
+    grid("Persistence by run: amplitude A of the tail A exp(−D/D_p), D_1/e and ∫P dD (D ≤ 4)",
+         persistence)
