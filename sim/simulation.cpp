@@ -359,7 +359,7 @@ void Simulation::compute_forces(bool kick) {
   const std::size_t pair_blocks = (pairs + reduction_block - 1) / reduction_block;
   const std::size_t n = size();
   const std::size_t grain_blocks = (n + reduction_block - 1) / reduction_block;
-  m_partial.assign(pair_blocks + grain_blocks, {0, 0, 0, 0});
+  m_partial.resize(pair_blocks + grain_blocks);  // every block is written below
   bool diverged = false;
   // Pair forces, in fixed blocks so that the contact stress sums the same way on any number of
   // threads.
@@ -371,7 +371,7 @@ void Simulation::compute_forces(bool kick) {
 #pragma omp for schedule(static)
   for (std::size_t block = 0; block < pair_blocks; ++block) {
     // Summed in registers and stored once per block: the same order of additions as before,
-    // without a store per pair (and no cache line shared between threads' blocks).
+    // without a store per pair into an array that the threads share.
     std::array<double, 4> stress{0.0, 0.0, 0.0, 0.0};
     const std::size_t end = std::min(pairs, (block + 1) * reduction_block);
     for (std::size_t p = block * reduction_block; p < end; ++p) {
