@@ -33,8 +33,6 @@ using Regular = CGAL::Regular_triangulation_2<Kernel, Tds>;
 using Point = Kernel::Point_2;
 using Weighted = Kernel::Weighted_point_2;
 
-constexpr std::uint32_t image_flag = 0x80000000u;
-
 /// Reads the bare point of entry k, for CGAL's spatial sort of indices.
 struct Weighted_map {
   using key_type = std::size_t;
@@ -107,22 +105,10 @@ double RadicalTessellation::attempt(const Frame& frame, double margin) {
   points.reserve(n + n / 2);
   double max_radius = 0.0;
   for (std::size_t k = 0; k < n; ++k) max_radius = std::max(max_radius, frame.radius[k]);
-  m_images = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 r = frame.position[k];
-    const double w = frame.radius[k] * frame.radius[k];
-    points.emplace_back(Weighted(Point(r.x, r.y), w), static_cast<std::uint32_t>(k));
-    // Images of the rows above and below (shifted by ±δ) and of the columns beside.
-    for (int row = -1; row <= 1; ++row)
-      for (int col = -3; col <= 3; ++col) {
-        if (row == 0 && col == 0) continue;
-        const Vec2 image{r.x + col * length + row * box.offset(), r.y + row * height};
-        if (image.x < -m || image.x > length + m || image.y < -m || image.y > height + m) continue;
-        points.emplace_back(Weighted(Point(image.x, image.y), w),
-                            static_cast<std::uint32_t>(k) | image_flag);
-        ++m_images;
-      }
-  }
+  for_each_copy(frame, m, [&](std::size_t k, Vec2 r, std::uint32_t tag) {
+    points.emplace_back(Weighted(Point(r.x, r.y), frame.radius[k] * frame.radius[k]), tag);
+  });
+  m_images = points.size() - n;
   Regular& rt = m_impl->triangulation;
   rt.clear();
   m_impl->hint = Regular::Vertex_handle();

@@ -3,12 +3,39 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "frame.hpp"
 
 namespace gs::analyze {
+
+/// Tag of an image copy in the 32-bit grain index a triangulation vertex carries.
+inline constexpr std::uint32_t image_flag = 0x80000000u;
+
+/// The points a periodic tessellation of the frame inserts: every grain k, then its
+/// Lees–Edwards copies (x + col L + row δ, y + row H), rows ±1 and three columns each side,
+/// that fall within `margin` of the primary cell (which covers margins up to min(L, H) for
+/// any δ). Calls visit(k, position, tag), tag = k or k | image_flag.
+template <class Visit>
+void for_each_copy(const Frame& frame, double margin, Visit&& visit) {
+  const Box& box = frame.box;
+  const double length = box.length(), height = box.height();
+  for (std::size_t k = 0; k < frame.size(); ++k) {
+    const Vec2 r = frame.position[k];
+    visit(k, r, static_cast<std::uint32_t>(k));
+    for (int row = -1; row <= 1; ++row)
+      for (int col = -3; col <= 3; ++col) {
+        if (row == 0 && col == 0) continue;
+        const Vec2 image{r.x + col * length + row * box.offset(), r.y + row * height};
+        if (image.x < -margin || image.x > length + margin || image.y < -margin ||
+            image.y > height + margin)
+          continue;
+        visit(k, image, static_cast<std::uint32_t>(k) | image_flag);
+      }
+  }
+}
 
 /// Tessellates one frame. CGAL 5.5 has no periodic 2D regular triangulation, so grains whose
 /// images (x + n a + m b) fall within `margin` of the primary cell are inserted as copies.

@@ -22,32 +22,21 @@ using ExactVertex = CGAL::Triangulation_vertex_base_with_info_2<
 using ExactTds = CGAL::Triangulation_data_structure_2<ExactVertex,
                                                       CGAL::Regular_triangulation_face_base_2<Exact>>;
 using ExactRegular = CGAL::Regular_triangulation_2<Exact, ExactTds>;
-constexpr std::uint32_t image_bit = 0x80000000u;
 
 }  // namespace
 
 std::vector<double> exact_power_areas(const Frame& frame, double margin) {
   if (!(margin > 0) || !std::isfinite(margin))
     throw UsageError("exact tessellation margin must be > 0; got " + show(margin));
-  const Box& box = frame.box;
-  const double length = box.length(), height = box.height();
   std::vector<std::pair<Exact::Weighted_point_2, std::uint32_t>> points;
-  for (std::size_t k = 0; k < frame.size(); ++k) {
-    const double w = frame.radius[k] * frame.radius[k];
-    for (int row = -1; row <= 1; ++row)
-      for (int col = -3; col <= 3; ++col) {
-        const Vec2 r{frame.position[k].x + col * length + row * box.offset(),
-                     frame.position[k].y + row * height};
-        if (r.x < -margin || r.x > length + margin || r.y < -margin || r.y > height + margin)
-          continue;
-        points.emplace_back(Exact::Weighted_point_2(Exact::Point_2(r.x, r.y), w),
-                            static_cast<std::uint32_t>(k) | (row == 0 && col == 0 ? 0u : image_bit));
-      }
-  }
+  for_each_copy(frame, margin, [&](std::size_t k, Vec2 r, std::uint32_t tag) {
+    points.emplace_back(
+        Exact::Weighted_point_2(Exact::Point_2(r.x, r.y), frame.radius[k] * frame.radius[k]), tag);
+  });
   ExactRegular rt(points.begin(), points.end());  // spatially sorted insertion
   std::vector<double> areas(frame.size(), 0.0);
   for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
-    if (v->info() & image_bit) continue;
+    if (v->info() & image_flag) continue;
     Exact::FT twice = 0;
     auto face = rt.incident_faces(v), done = face;
     Exact::Point_2 first, previous;
