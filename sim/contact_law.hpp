@@ -2,6 +2,7 @@
 // simulation.cpp is the only caller; variants (other laws) would be other evaluators.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace gs::sim {
@@ -62,10 +63,10 @@ struct ContactLaw {
     const double weight = dashpot_weight(h, dh_dt, dt, touching_before);
     Result r;
     r.normal_force = elastic + weight * pair.damping * dh_dt - pair.cohesion * std::sqrt(h);
-    xi += slip;
-    const double limit = friction * elastic;
-    if (std::abs(tangential_stiffness * xi) > limit)
-      xi = std::copysign(limit / tangential_stiffness, xi);
+    // Branch-free limit (sticking and sliding contacts mix at random in a dense flow):
+    // |ξ| ≤ μ k_n h / k_t.
+    const double cap = (friction / tangential_stiffness) * elastic;
+    xi = std::min(std::max(xi + slip, -cap), cap);
     r.tangential_force = -tangential_stiffness * xi;
     return r;
   }

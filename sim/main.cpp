@@ -254,8 +254,14 @@ int run(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   std::string failure;
   try {
+    // Steps in batches up to the next output (or at most 256, for the progress bar): one
+    // parallel region per batch.
+    auto next = [&](std::int64_t s, std::int64_t every) { return (s / every + 1) * every; };
     while (sim->step_count() < total) {
-      sim->step();
+      const std::int64_t now = sim->step_count();
+      std::int64_t until = std::min({total, now + 256, next(now, frame_every), next(now, observe_every)});
+      if (checkpoints) until = std::min(until, next(now, checkpoint_every));
+      sim->advance(until - now);
       const std::int64_t s = sim->step_count();
       if (s % frame_every == 0 || s == total) writer->write(sim->frame());
       if (s % observe_every == 0 || s == total) writer->write(sim->observe());

@@ -12,6 +12,9 @@
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <thread>
+#include <atomic>
+#include <exception>
 
 #include "error.hpp"
 
@@ -20,8 +23,9 @@ namespace gs::sim {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-/// Fixed block length of reductions: sums do not depend on the thread count.
-constexpr std::size_t reduction_block = 512;
+/// Grains per block of the force loop. Blocks are fixed (not per thread), so every sum is
+/// taken in the same order on any number of threads.
+constexpr std::size_t grain_block = 128;
 
 }  // namespace
 
@@ -170,6 +174,14 @@ void Simulation::sort_spatially(const std::vector<std::uint32_t>& order) {
   permute(m_inverse_inertia);
   permute(m_id);
   permute(m_original);
+  m_view.resize(m_position.size());
+  for (std::size_t k = 0; k < m_view.size(); ++k) refresh_view(k);
+}
+
+void Simulation::refresh_view(std::size_t k) {
+  m_view[k] = {m_position[k], m_velocity[k],
+               m_velocity[k] + (0.5 * m_scales.dt * m_inverse_mass[k]) * m_force[k],
+               m_omega[k] * m_radius[k], m_radius[k]};
 }
 
 void Simulation::rebuild_pairs() {
@@ -188,9 +200,8 @@ void Simulation::rebuild_pairs() {
   };
   struct History { std::uint64_t key; double xi, h; };
   std::vector<History> history;
-  for (std::size_t p = 0; p < m_pair_i.size(); ++p)
-    if (m_pair_xi[p] != 0.0 || m_pair_h[p] > 0.0)
-      history.push_back({key(m_pair_i[p], m_pair_j[p]), m_pair_xi[p], m_pair_h[p]});
+  for (const Pair& q : m_pairs)
+    if (q.xi != 0.0 || q.h > 0.0) history.push_back({key(q.i, q.j), q.xi, q.h});
   std::sort(history.begin(), history.end(), [](const History& u, const History& v) { return u.key < v.key; });
 
   const int nx = static_cast<int>(length / reach), ny = static_cast<int>(height / reach);
@@ -260,57 +271,63 @@ void Simulation::rebuild_pairs() {
   }
   std::size_t total = 0;
   for (const auto& c : chunk_i) total += c.size();
-  m_pair_i.clear();
-  m_pair_j.clear();
-  m_pair_i.reserve(total);
-  m_pair_j.reserve(total);
-  for (std::size_t c0 = 0; c0 < chunks; ++c0) {
-    m_pair_i.insert(m_pair_i.end(), chunk_i[c0].begin(), chunk_i[c0].end());
-    m_pair_j.insert(m_pair_j.end(), chunk_j[c0].begin(), chunk_j[c0].end());
-  }
-  m_pair_xi.assign(total, 0.0);
-  m_pair_h.assign(total, 0.0);
-  for (std::size_t p = 0; p < total; ++p) {
-    const std::uint64_t k = key(m_pair_i[p], m_pair_j[p]);
-    const auto it = std::lower_bound(history.begin(), history.end(), k,
-                                     [](const History& u, std::uint64_t v) { return u.key < v; });
-    if (it != history.end() && it->key == k) {
-      m_pair_xi[p] = it->xi;
-      m_pair_h[p] = it->h;
+  m_pairs.clear();
+  m_pairs.reserve(total);
+  for (std::size_t c0 = 0; c0 < chunks; ++c0)
+    for (std::size_t e = 0; e < chunk_i[c0].size(); ++e) {
+      Pair q;
+      q.i = chunk_i[c0][e];
+      q.j = chunk_j[c0][e];
+      const std::uint64_t k = key(q.i, q.j);
+      const auto it = std::lower_bound(history.begin(), history.end(), k,
+                                       [](const History& u, std::uint64_t v) { return u.key < v; });
+      if (it != history.end() && it->key == k) {
+        q.xi = it->xi;
+        q.h = it->h;
+      }
+      m_pairs.push_back(q);
     }
-  }
   finish_pairs();
 }
 
 void Simulation::finish_pairs() {
   const std::size_t n = size();
-  const std::size_t pairs = m_pair_i.size();
+  const std::size_t pairs = m_pairs.size();
   m_pair_constants.resize(pairs);
   const double kn = m_parameters.stiffness;
   for (std::size_t p = 0; p < pairs; ++p) {
-    const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
-    const double reduced = m_mass[i] * m_mass[j] / (m_mass[i] + m_mass[j]);
-    const double dij = 4.0 * m_radius[i] * m_radius[j] / (m_radius[i] + m_radius[j]);
+    Pair& q = m_pairs[p];
+    const double reduced = m_mass[q.i] * m_mass[q.j] / (m_mass[q.i] + m_mass[q.j]);
+    const double dij = 4.0 * m_radius[q.i] * m_radius[q.j] / (m_radius[q.i] + m_radius[q.j]);
     m_pair_constants[p] = {2.0 * m_scales.damping_ratio * std::sqrt(reduced * kn),
                            m_scales.surface_energy * std::sqrt(2.0 * dij)};
+    // Results are recomputed; the previous overlap is kept (it tells a new contact).
+    q.force = {};
+    q.fn = q.ft = 0.0;
   }
-  m_pair_force.assign(pairs, Vec2{});
-  m_pair_fn.assign(pairs, 0.0);
-  m_pair_ft.assign(pairs, 0.0);
-  m_pair_h.resize(pairs, 0.0);  // kept: the previous overlap tells a new contact
-  // Per-grain pair lists in pair order; bit 31 marks "this grain is j".
-  m_grain_offset.assign(n + 1, 0);
+  // The pairs of grain k as i are the range m_first_i[k] .. m_first_i[k + 1] (the list is
+  // sorted by i). A pair whose j lies in a later grain block than i is added to j after the
+  // pair loop, from the per-grain list m_cross_offset / m_cross_pairs (in pair order).
+  m_first_i.assign(n + 1, 0);
+  m_cross_offset.assign(n + 1, 0);
   for (std::size_t p = 0; p < pairs; ++p) {
-    ++m_grain_offset[m_pair_i[p] + 1];
-    ++m_grain_offset[m_pair_j[p] + 1];
+    const Pair& q = m_pairs[p];
+    if (!(q.i < q.j) || (p > 0 && q.i < m_pairs[p - 1].i))
+      throw std::logic_error("the neighbour list is not sorted by i with i < j");
+    ++m_first_i[q.i + 1];
+    if (q.i / grain_block != q.j / grain_block) ++m_cross_offset[q.j + 1];
   }
-  for (std::size_t k = 1; k <= n; ++k) m_grain_offset[k] += m_grain_offset[k - 1];
-  m_grain_pairs.resize(2 * pairs);
-  std::vector<std::uint32_t> fill(m_grain_offset.begin(), m_grain_offset.end() - 1);
-  for (std::size_t p = 0; p < pairs; ++p) {
-    m_grain_pairs[fill[m_pair_i[p]]++] = static_cast<std::uint32_t>(p);
-    m_grain_pairs[fill[m_pair_j[p]]++] = static_cast<std::uint32_t>(p) | 0x80000000u;
+  for (std::size_t k = 1; k <= n; ++k) {
+    m_first_i[k] += m_first_i[k - 1];
+    m_cross_offset[k] += m_cross_offset[k - 1];
   }
+  m_cross_pairs.resize(m_cross_offset[n]);
+  m_partial.resize(2 * blocks());  // pair and kinetic stress of each block
+  m_sum.resize(n + blocks());      // one spare slot per block
+  std::vector<std::uint32_t> fill(m_cross_offset.begin(), m_cross_offset.end() - 1);
+  for (std::size_t p = 0; p < pairs; ++p)
+    if (m_pairs[p].i / grain_block != m_pairs[p].j / grain_block)
+      m_cross_pairs[fill[m_pairs[p].j]++] = static_cast<std::uint32_t>(p);
   m_reference = m_position;
   m_lattice_drift = 0.0;
   m_shear_drift = 0.0;
@@ -319,8 +336,8 @@ void Simulation::finish_pairs() {
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::neighbour_pairs() const {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-  for (std::size_t p = 0; p < m_pair_i.size(); ++p) {
-    const std::uint32_t a = m_original[m_pair_i[p]], b = m_original[m_pair_j[p]];
+  for (const Pair& q : m_pairs) {
+    const std::uint32_t a = m_original[q.i], b = m_original[q.j];
     out.emplace_back(std::min(a, b), std::max(a, b));
   }
   std::sort(out.begin(), out.end());
@@ -351,102 +368,115 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pai
 
 // --- forces ----------------------------------------------------------------------------------
 
-void Simulation::compute_forces(bool kick) {
-  const std::size_t pairs = m_pair_i.size();
+std::size_t Simulation::blocks() const { return (size() + grain_block - 1) / grain_block; }
+
+void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged) {
   const double shear_velocity = m_scales.shear_rate * m_box.height();  // of the image above
   const double dilation_rate = m_height_rate / m_box.height();
-  const double dt = m_scales.dt, half_dt = 0.5 * dt;
-  const std::size_t pair_blocks = (pairs + reduction_block - 1) / reduction_block;
+  const double dt = m_scales.dt;
   const std::size_t n = size();
-  const std::size_t grain_blocks = (n + reduction_block - 1) / reduction_block;
-  m_partial.resize(pair_blocks + grain_blocks);  // every block is written below
-  bool diverged = false;
-  // Pair forces, in fixed blocks so that the contact stress sums the same way on any number of
-  // threads.
-  // One parallel region for both loops: at N = 1000 a step lasts tens of microseconds, and
-  // each fork and join costs a measurable part of it.
-  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
-#pragma omp parallel reduction(|| : diverged)
-  {
-#pragma omp for schedule(static)
-  for (std::size_t block = 0; block < pair_blocks; ++block) {
-    // Summed in registers and stored once per block: the same order of additions as before,
-    // without a store per pair into an array that the threads share.
-    std::array<double, 4> stress{0.0, 0.0, 0.0, 0.0};
-    const std::size_t end = std::min(pairs, (block + 1) * reduction_block);
-    for (std::size_t p = block * reduction_block; p < end; ++p) {
-      const std::uint32_t i = m_pair_i[p], j = m_pair_j[p];
-      int row = 0;
-      const Vec2 dr = m_box.minimum_image_in_cell(m_position[j] - m_position[i], row);
-      const double reach = m_radius[i] + m_radius[j];
+  const Box& box = m_box;
+  const ContactLaw law = m_law;
+  const GrainView* view = m_view.data();
+  Pair* pair = m_pairs.data();
+  Sum* sum = m_sum.data();
+  const PairConstants* constants = m_pair_constants.data();
+  for (std::size_t block = block_begin; block < block_end; ++block) {
+    const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
+    const std::size_t spare = n + block;  // receives what belongs to a later block
+    for (std::size_t k = first; k < last; ++k) sum[k] = {};
+    const std::size_t begin = m_first_i[first], end = m_first_i[last];
+    // Pass 1, without branches: which pairs touch now or touched at the last step. About half
+    // of the listed pairs do, at random, so a branch here would mispredict often.
+    struct Active { std::uint32_t p; int row; double dx, dy, dist2; };  // no initialisers
+    static thread_local std::vector<Active> active;
+    if (active.size() < end - begin) active.resize(end - begin);
+    std::size_t count = 0;
+    for (std::size_t p = begin; p < end; ++p) {
+      Pair& q = pair[p];
+      const GrainView& a = view[q.i];
+      const GrainView& b = view[q.j];
+      int row;
+      const Vec2 dr = box.minimum_image_in_cell(b.position - a.position, row);
+      const double reach = a.radius + b.radius;
       const double dist2 = norm2(dr);
-      const bool touching_before = m_pair_h[p] > 0;
-      if (!(dist2 < reach * reach)) {
-        if (!touching_before) {
-          if (m_pair_force[p].x != 0.0 || m_pair_force[p].y != 0.0) m_pair_force[p] = {};
-          continue;
-        }
-        m_pair_xi[p] = 0.0;  // the contact opened: its spring is forgotten
-        m_pair_fn[p] = m_pair_ft[p] = m_pair_h[p] = 0.0;
-        // Opened during the last step: the dashpot impulse of the part of this window the
-        // contact still filled (ContactLaw::dashpot_weight). Not a contact for the output.
-        const double dist = std::sqrt(dist2);
-        const Vec2 n_ij = (1.0 / dist) * dr;
-        const Vec2 dv = m_velocity[j] - m_velocity[i] +
-                        Vec2{-row * shear_velocity, dilation_rate * dr.y} +
-                        half_dt * (m_inverse_mass[j] * m_force[j] - m_inverse_mass[i] * m_force[i]);
-        const double dh_dt = -dot(dv, n_ij);
-        const double fn = ContactLaw::opened_weight(dist - reach, dh_dt, dt) *
-                          m_pair_constants[p].damping * dh_dt;
-        m_pair_force[p] = fn * n_ij;
-        stress[0] += fn * n_ij.x * dr.x; stress[1] += fn * n_ij.x * dr.y;
-        stress[2] += fn * n_ij.y * dr.x; stress[3] += fn * n_ij.y * dr.y;
-        continue;
-      }
-      const double dist = std::sqrt(dist2);
-      const Vec2 n_ij = (1.0 / dist) * dr, t = perp(n_ij);
-      const double h = reach - dist;
+      active[count] = {static_cast<std::uint32_t>(p), row, dr.x, dr.y, dist2};
+      count += (dist2 < reach * reach) | (q.h > 0);
+      q.force = {};
+    }
+    // Pass 2: the contact law on those pairs, in pair order, each force added at once to i and,
+    // within the block, to j. Stress summed in registers and stored once per block.
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (std::size_t e = 0; e < count; ++e) {
+      const Active& c = active[e];
+      Pair& q = pair[c.p];
+      const GrainView& a = view[q.i];
+      const GrainView& b = view[q.j];
+      const Vec2 dr{c.dx, c.dy};
+      const double reach = a.radius + b.radius;
       // Relative velocity of j's image: the image row moves with −row (γ̇H, 0), and the affine
       // dilation of the cell adds (0, Ḣ/H dr_y).
-      const Vec2 dv = m_velocity[j] - m_velocity[i] + Vec2{-row * shear_velocity, dilation_rate * dr.y};
-      // The stored velocities are at t + dt/2 (velocity Verlet). The slip over the step uses them
-      // (midpoint rule); the dashpot needs dh/dt at t + dt, predicted with the last forces, or
-      // its lag of dt/2 would cost a first-order error in the restitution.
-      const Vec2 dv_end = dv + half_dt * (m_inverse_mass[j] * m_force[j] - m_inverse_mass[i] * m_force[i]);
-      const double dh_dt = -dot(dv_end, n_ij);
-      const double slip = dot(dv, t) - (m_omega[i] * m_radius[i] + m_omega[j] * m_radius[j]);
-      const auto f = m_law.evaluate(m_pair_constants[p], h, dh_dt, slip * dt, dt, touching_before,
-                                    m_pair_xi[p]);
-      const Vec2 force = f.normal_force * n_ij + f.tangential_force * t;
-      m_pair_force[p] = force;
-      m_pair_fn[p] = f.normal_force;
-      m_pair_ft[p] = f.tangential_force;
-      m_pair_h[p] = h;
-      stress[0] += force.x * dr.x; stress[1] += force.x * dr.y;
-      stress[2] += force.y * dr.x; stress[3] += force.y * dr.y;
-      if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
-          h > 0.5 * std::min(m_radius[i], m_radius[j]))
-        diverged = true;
-    }
-    m_partial[block] = stress;
-  }
-  // Per-grain sums in pair order, the closing half kick, and the kinetic stress (after the
-  // pair loop's implicit barrier, in the same parallel region).
-#pragma omp for schedule(static)
-  for (std::size_t block = 0; block < grain_blocks; ++block) {
-    std::array<double, 4> stress{0.0, 0.0, 0.0, 0.0};
-    const std::size_t end = std::min(n, (block + 1) * reduction_block);
-    for (std::size_t k = block * reduction_block; k < end; ++k) {
-      Vec2 f{};
-      double torque = 0.0;
-      for (std::uint32_t e = m_grain_offset[k]; e < m_grain_offset[k + 1]; ++e) {
-        const std::uint32_t tagged = m_grain_pairs[e];
-        const std::uint32_t p = tagged & 0x7FFFFFFFu;
-        // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
-        if (tagged & 0x80000000u) f += m_pair_force[p];
-        else f -= m_pair_force[p];
-        torque -= m_radius[k] * m_pair_ft[p];
+      const Vec2 frame_velocity{-c.row * shear_velocity, dilation_rate * dr.y};
+      const double dist = std::sqrt(c.dist2);
+      const Vec2 n_ij = (1.0 / dist) * dr;
+      // The stored velocities are at t + dt/2. The slip over the step uses them (midpoint
+      // rule); the dashpot needs dh/dt at t + dt, predicted with the last forces, or its lag of
+      // dt/2 would cost a first-order error in the restitution.
+      const double dh_dt = -dot(b.velocity_end - a.velocity_end + frame_velocity, n_ij);
+      Vec2 force;
+      double ft = 0.0;
+      if (!(c.dist2 < reach * reach)) {
+        // Opened during the last step: the spring is forgotten, and the pair gets the dashpot
+        // impulse of the part of this window the contact still filled
+        // (ContactLaw::dashpot_weight). Not a contact for the output.
+        q.xi = q.fn = q.ft = q.h = 0.0;
+        force = (ContactLaw::opened_weight(dist - reach, dh_dt, dt) * constants[c.p].damping * dh_dt) * n_ij;
+      } else {
+        const Vec2 t = perp(n_ij);
+        const double h = reach - dist;
+        const double slip = dot(b.velocity - a.velocity + frame_velocity, t) - (a.spin + b.spin);
+        const auto f = law.evaluate(constants[c.p], h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
+        force = f.normal_force * n_ij + f.tangential_force * t;
+        ft = f.tangential_force;
+        q.fn = f.normal_force;
+        q.ft = ft;
+        q.h = h;
+        diverged |= !std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
+                    h > 0.5 * std::min(a.radius, b.radius);
       }
+      q.force = force;
+      Sum& to_i = sum[q.i];
+      to_i.force -= force;
+      to_i.ft += ft;
+      Sum& to_j = sum[q.j < last ? q.j : spare];  // a select, not a branch
+      to_j.force += force;
+      to_j.ft += ft;
+      s0 += force.x * dr.x; s1 += force.x * dr.y;
+      s2 += force.y * dr.x; s3 += force.y * dr.y;
+    }
+    m_partial[block] = {s0, s1, s2, s3};
+  }
+}
+
+void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bool kick) {
+  const double half_dt = 0.5 * m_scales.dt;
+  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
+  const std::size_t n = size(), blocks = this->blocks();
+  const Pair* pair = m_pairs.data();
+  const Sum* sum = m_sum.data();
+  for (std::size_t block = block_begin; block < block_end; ++block) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
+    for (std::size_t k = first; k < last; ++k) {
+      Vec2 f = sum[k].force;
+      double ft = sum[k].ft;
+      for (std::uint32_t e = m_cross_offset[k]; e < m_cross_offset[k + 1]; ++e) {
+        const Pair& q = pair[m_cross_pairs[e]];
+        f += q.force;
+        ft += q.ft;
+      }
+      // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
+      const double torque = -m_radius[k] * ft;
       m_force[k] = f;
       m_torque[k] = torque;
       if (kick) {
@@ -455,60 +485,76 @@ void Simulation::compute_forces(bool kick) {
       }
       const Vec2 dv{m_velocity[k].x - rate * (m_position[k].y - half_height), m_velocity[k].y};
       const double m = m_mass[k];
-      stress[0] += m * dv.x * dv.x; stress[1] += m * dv.x * dv.y;
-      stress[2] += m * dv.y * dv.x; stress[3] += m * dv.y * dv.y;
+      s0 += m * dv.x * dv.x; s1 += m * dv.x * dv.y;
+      s2 += m * dv.y * dv.x; s3 += m * dv.y * dv.y;
     }
-    m_partial[pair_blocks + block] = stress;
+    m_partial[blocks + block] = {s0, s1, s2, s3};
   }
-  }  // omp parallel
-  if (diverged) {
-    for (std::size_t p = 0; p < pairs; ++p) {
-      const std::uint32_t i = m_original[m_pair_i[p]], j = m_original[m_pair_j[p]];
-      if (!std::isfinite(m_pair_fn[p]) || !std::isfinite(m_pair_ft[p]))
-        throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
-                                     std::to_string(j));
-      if (m_pair_h[p] > 0.5 * std::min(m_radius[m_pair_i[p]], m_radius[m_pair_j[p]]))
-        throw Divergence(m_step, "overlap " + show(m_pair_h[p]) + " between grains " +
-                                     std::to_string(i) + " and " + std::to_string(j) +
-                                     " exceeds half the smaller radius (time step too large?)");
-    }
+}
+
+void Simulation::check_divergence() const {
+  for (const Pair& q : m_pairs) {
+    const std::uint32_t i = m_original[q.i], j = m_original[q.j];
+    if (!std::isfinite(q.fn) || !std::isfinite(q.ft))
+      throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
+                                   std::to_string(j));
+    if (q.h > 0.5 * std::min(m_radius[q.i], m_radius[q.j]))
+      throw Divergence(m_step, "overlap " + show(q.h) + " between grains " +
+                                   std::to_string(i) + " and " + std::to_string(j) +
+                                   " exceeds half the smaller radius (time step too large?)");
   }
-  double contact[4] = {0, 0, 0, 0}, total[4] = {0, 0, 0, 0};
+}
+
+void Simulation::sum_stress(double* total, double* contact) const {
+  // Block order: the same sums on any number of threads.
+  const std::size_t blocks = this->blocks();
+  for (int c = 0; c < 4; ++c) total[c] = contact[c] = 0.0;
   for (std::size_t b = 0; b < m_partial.size(); ++b)
     for (int c = 0; c < 4; ++c) {
       total[c] += m_partial[b][c];
-      if (b < pair_blocks) contact[c] += m_partial[b][c];
+      if (b < blocks) contact[c] += m_partial[b][c];
     }
   for (int c = 0; c < 4; ++c) {
-    m_stress[c] = total[c] / m_box.area();
-    m_contact_stress[c] = contact[c] / m_box.area();
+    total[c] /= m_box.area();
+    contact[c] /= m_box.area();
   }
+}
+
+void Simulation::compute_forces(bool kick) {
+  bool diverged = false;
+  pair_forces(0, blocks(), diverged);
+  grain_totals(0, blocks(), kick);
+  if (diverged) check_divergence();
+  sum_stress(m_stress, m_contact_stress);
 }
 
 // --- integration -----------------------------------------------------------------------------
 
-bool Simulation::kick_and_drift() {
-  const double dt = m_scales.dt, half_dt = 0.5 * dt, rate = m_scales.shear_rate;
-  const double old_height = m_box.height();
+Box Simulation::next_box(double stress_yy, std::int64_t step, double& height_rate) const {
+  const double dt = m_scales.dt;
+  Box box = m_box;
   // Pressure control (SPEC §3): the cell expands when over-pressured.
-  double new_height = old_height;
+  double new_height = box.height();
+  height_rate = 0.0;
   if (m_pressure_control && std::isfinite(m_parameters.pressure_damping)) {
-    m_height_rate = (m_stress[3] - 1.0) * m_box.length() / m_parameters.pressure_damping;
-    new_height = old_height + dt * m_height_rate;
-    if (!(new_height > 0)) throw Divergence(m_step, "cell height became " + show(new_height));
-  } else {
-    m_height_rate = 0.0;
+    height_rate = (stress_yy - 1.0) * box.length() / m_parameters.pressure_damping;
+    new_height = box.height() + dt * height_rate;
+    if (!(new_height > 0)) throw Divergence(step, "cell height became " + show(new_height));
   }
+  box.set_height(new_height);
+  box.set_offset(box.offset() + m_scales.shear_rate * new_height * dt);
+  return box;
+}
+
+double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
+  const double dt = m_scales.dt, half_dt = 0.5 * dt, rate = m_scales.shear_rate;
+  const double old_height = m_box.height(), new_height = box.height();
   const double scale = new_height / old_height;
-  m_box.set_height(new_height);
-  m_box.set_offset(m_box.offset() + rate * new_height * dt);
-  const Box& box = m_box;
-  const std::size_t n = size();
-  double max_move2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_move2)
-  for (std::size_t k = 0; k < n; ++k) {
+  double largest = 0.0;
+  for (std::size_t k = first; k < last; ++k) {
     Vec2& v = m_velocity[k];
-    v += (half_dt * m_inverse_mass[k]) * m_force[k];
+    const double kick = half_dt * m_inverse_mass[k];
+    v += kick * m_force[k];
     m_omega[k] += half_dt * m_inverse_inertia[k] * m_torque[k];
     Vec2& r = m_position[k];
     // Grains follow the cell affinely in y, and the mean shear flow with them.
@@ -519,22 +565,156 @@ bool Simulation::kick_and_drift() {
     const Crossings c = box.wrap(r);
     v.x -= c.y * rate * new_height;  // Lees–Edwards velocity jump
     int row;
-    max_move2 = std::max(max_move2, norm2(box.minimum_image_in_cell(r - m_reference[k], row)));
+    largest = std::max(largest, norm2(box.minimum_image_in_cell(r - m_reference[k], row)));
+    m_view[k] = {r, v, v + kick * m_force[k], m_omega[k] * m_radius[k], m_radius[k]};
   }
-  m_shear_drift += std::abs(rate * new_height * dt);
-  m_lattice_drift += std::abs(new_height - old_height);
+  return largest;
+}
+
+bool Simulation::commit_drift(const Box& box, double height_rate, double max_move2) {
+  const double old_height = m_box.height();
+  m_box = box;
+  m_height_rate = height_rate;
+  m_shear_drift += std::abs(m_scales.shear_rate * box.height() * m_scales.dt);
+  m_lattice_drift += std::abs(box.height() - old_height);
   // A pair's separation changes by at most both displacements plus, across the boundary, the
   // change of the image lattice b = (δ, H); δ is allowed the extra shear margin.
   const double moved = 2.0 * std::sqrt(max_move2) + m_lattice_drift;
   return moved >= m_parameters.skin || moved + m_shear_drift >= m_parameters.skin + m_shear_margin;
 }
 
-void Simulation::step() {
-  if (kick_and_drift()) rebuild_pairs();
-  compute_forces(true);
+void Simulation::finish_step() {
   ++m_step;
   m_time += m_scales.dt;
   m_strain += m_scales.shear_rate * m_scales.dt;
+}
+
+void Simulation::step() { advance(1); }
+
+namespace {
+
+/// A spinning barrier for the threads of one parallel region. On this kind of machine an
+/// OpenMP barrier costs about 1.4 µs and a fork and join 3 µs, against 0.5 µs for this, and a
+/// step at N = 1000 lasts about 20 µs on two threads. After a while it yields, so that more
+/// threads than cores do not starve one another.
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(int threads) : m_threads(threads) {}
+  void wait() {
+    if (m_threads == 1) return;
+    const unsigned generation = m_generation.load(std::memory_order_relaxed);
+    if (m_arrived.fetch_add(1, std::memory_order_acq_rel) == m_threads - 1) {
+      m_arrived.store(0, std::memory_order_relaxed);
+      m_generation.store(generation + 1, std::memory_order_release);
+      return;
+    }
+    for (unsigned spins = 0; m_generation.load(std::memory_order_acquire) == generation; ++spins) {
+      if (spins < (1u << 14)) __builtin_ia32_pause();
+      else std::this_thread::yield();
+    }
+  }
+
+ private:
+  const int m_threads;
+  alignas(64) std::atomic<int> m_arrived{0};
+  alignas(64) std::atomic<unsigned> m_generation{0};
+};
+
+}  // namespace
+
+void Simulation::advance(std::int64_t steps) {
+  if (steps <= 0) return;
+  const std::size_t blocks = this->blocks();
+  const int threads = static_cast<int>(std::min<std::size_t>(omp_get_max_threads(), blocks));
+  SpinBarrier barrier(threads);
+  std::vector<double> largest(static_cast<std::size_t>(threads) * 8, 0.0);  // a cache line each
+  std::vector<char> diverged(static_cast<std::size_t>(threads) * 64, 0);
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
+  const std::int64_t start = m_step;
+  // One parallel region for all the steps; every phase works on fixed blocks of grains (the
+  // thread's share of them), so the results do not depend on the number of threads.
+  // The threads' shares of the blocks: contiguous, moved by one block now and then towards
+  // equal busy times. Pairs are listed with i < j, so the thread of the lower blocks reads
+  // the grains of the next (and, through the periodic boundary, of the last) share: on a
+  // machine where memory moves slowly between cores its share must be smaller. The shares do
+  // not change the results.
+  std::vector<std::size_t> bound(static_cast<std::size_t>(threads) + 1);
+  for (int u = 0; u <= threads; ++u) bound[u] = m_share.size() == bound.size() ? m_share[u] : blocks * u / threads;
+  std::vector<double> busy(static_cast<std::size_t>(threads) * 8, 0.0);
+  constexpr std::int64_t balance_every = 64;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    double stress_yy = m_stress[3];
+    for (std::int64_t s = 0; s < steps; ++s) {
+      const std::size_t own_begin = bound[t], own_end = bound[t + 1];
+      const std::size_t first = own_begin * grain_block, last = std::min(size(), own_end * grain_block);
+      double height_rate = 0.0;
+      Box box = m_box;
+      try {
+        box = next_box(stress_yy, start + s, height_rate);
+      } catch (...) {
+        // Every thread computes the same box, so all of them stop here.
+        if (t == 0) failure = std::current_exception();
+        break;
+      }
+      double clock = omp_get_wtime();
+      largest[8 * t] = drift(first, last, box);
+      busy[8 * t] += omp_get_wtime() - clock;
+      barrier.wait();
+      if (t == 0) {
+        double max_move2 = 0.0;
+        for (int u = 0; u < threads; ++u) max_move2 = std::max(max_move2, largest[8 * u]);
+        try {
+          if (commit_drift(box, height_rate, max_move2)) rebuild_pairs();
+        } catch (...) {
+          failure = std::current_exception();
+          failed.store(true, std::memory_order_relaxed);
+        }
+      }
+      barrier.wait();
+      if (failed.load(std::memory_order_relaxed)) break;
+      bool mine = false;
+      clock = omp_get_wtime();
+      pair_forces(own_begin, own_end, mine);
+      diverged[64 * t] = mine;
+      busy[8 * t] += omp_get_wtime() - clock;
+      barrier.wait();
+      clock = omp_get_wtime();
+      grain_totals(own_begin, own_end, true);
+      busy[8 * t] += omp_get_wtime() - clock;
+      barrier.wait();
+      bool any = false;
+      for (int u = 0; u < threads; ++u) any = any || diverged[64 * u];
+      if (any) break;  // after the region, check_divergence names the pair
+      double total[4], contact[4];
+      sum_stress(total, contact);
+      stress_yy = total[3];
+      if (t == 0) {
+        std::copy(total, total + 4, m_stress);
+        std::copy(contact, contact + 4, m_contact_stress);
+        finish_step();
+      }
+      if (threads > 1 && (start + s + 1) % balance_every == 0) {
+        // Everyone reads the busy times before thread 0 moves the bounds.
+        barrier.wait();
+        if (t == 0) {
+          for (int u = 0; u + 1 < threads; ++u) {
+            const double left = busy[8 * u], right = busy[8 * (u + 1)];
+            if (left > 1.1 * right && bound[u + 1] > bound[u] + 1) --bound[u + 1];
+            else if (right > 1.1 * left && bound[u + 2] > bound[u + 1] + 1) ++bound[u + 1];
+          }
+          for (int u = 0; u < threads; ++u) busy[8 * u] = 0.0;
+        }
+        barrier.wait();
+      }
+    }
+  }  // omp parallel
+  m_share = bound;
+  if (failure) std::rethrow_exception(failure);
+  for (int u = 0; u < threads; ++u)
+    if (diverged[64 * u]) check_divergence();
 }
 
 // --- output ----------------------------------------------------------------------------------
@@ -555,14 +735,14 @@ Frame Simulation::frame() const {
   // f_n and the tangential component keep their values.
   struct Row { std::uint32_t i, j; std::size_t p; };
   std::vector<Row> rows;
-  for (std::size_t p = 0; p < m_pair_i.size(); ++p)
-    if (m_pair_h[p] > 0) {
-      const std::uint32_t a = m_original[m_pair_i[p]], b = m_original[m_pair_j[p]];
+  for (std::size_t p = 0; p < m_pairs.size(); ++p)
+    if (m_pairs[p].h > 0) {
+      const std::uint32_t a = m_original[m_pairs[p].i], b = m_original[m_pairs[p].j];
       rows.push_back({std::min(a, b), std::max(a, b), p});
     }
   std::sort(rows.begin(), rows.end(), [](const Row& u, const Row& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
   f.contacts.reserve(rows.size());
-  for (const Row& r : rows) f.contacts.push_back(r.i, r.j, m_pair_fn[r.p], m_pair_ft[r.p], m_pair_h[r.p]);
+  for (const Row& r : rows) f.contacts.push_back(r.i, r.j, m_pairs[r.p].fn, m_pairs[r.p].ft, m_pairs[r.p].h);
   return f;
 }
 
@@ -583,8 +763,8 @@ Observables Simulation::observe() const {
     grain_area += pi * m_radius[k] * m_radius[k];
   }
   std::size_t contacts = 0;
-  for (std::size_t p = 0; p < m_pair_i.size(); ++p)
-    if (m_pair_h[p] > 0) ++contacts;
+  for (const Pair& q : m_pairs)
+    if (q.h > 0) ++contacts;
   for (int c = 0; c < 4; ++c) o.stress[c] = m_contact_stress[c] + kinetic[c] / m_box.area();
   o.pressure = o.stress[3];
   o.solid_fraction = grain_area / m_box.area();
@@ -598,7 +778,9 @@ Observables Simulation::observe() const {
 
 namespace {
 
-constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '1'};
+// Version 02: the arithmetic of the force loop changed (rounding differs from 01), so a run
+// checkpointed by an older gs-sim would not continue bit for bit; such checkpoints are refused.
+constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '2'};
 
 class Binary {
  public:
@@ -660,7 +842,15 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
     out.put(m_position); out.put(m_velocity); out.put(m_force);
     out.put(m_omega); out.put(m_torque); out.put(m_radius); out.put(m_mass); out.put(m_id);
     out.put(m_original);
-    out.put(m_pair_i); out.put(m_pair_j); out.put(m_pair_xi); out.put(m_pair_h);
+    std::vector<std::uint32_t> pair_i, pair_j;
+    std::vector<double> pair_xi, pair_h;
+    for (const Pair& q : m_pairs) {
+      pair_i.push_back(q.i);
+      pair_j.push_back(q.j);
+      pair_xi.push_back(q.xi);
+      pair_h.push_back(q.h);
+    }
+    out.put(pair_i); out.put(pair_j); out.put(pair_xi); out.put(pair_h);
     out.put(m_reference); out.put(m_lattice_drift); out.put(m_shear_drift); out.put(m_shear_margin);
     out.put(std::vector<double>(m_stress, m_stress + 4));
     out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
@@ -676,6 +866,11 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   if (!file) throw InputError("cannot open checkpoint " + path);
   char magic[8];
   file.read(magic, 8);
+  if (file && std::memcmp(magic, checkpoint_magic, 6) == 0 && std::memcmp(magic, checkpoint_magic, 8) != 0)
+    throw InputError(path + ": checkpoint of another gs-sim version (format " +
+                     std::string(magic + 6, 2) + ", this one writes " +
+                     std::string(checkpoint_magic + 6, 2) + "); it cannot continue bit for bit, "
+                     "restart the run or use --init on its last frame");
   if (!file || std::memcmp(magic, checkpoint_magic, 8) != 0)
     throw InputError(path + ": not a gs-sim checkpoint");
   Binary in(file, path);
@@ -716,11 +911,21 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.m_torque = std::move(torques);
   // Rebuild the derived pair data from the saved list, then restore the list bookkeeping so
   // that the next rebuild happens at the same step as in the uninterrupted run.
-  s.m_pair_i = pair_i;
-  s.m_pair_j = pair_j;
-  s.m_pair_xi = pair_xi;
-  s.m_pair_h = pair_h;
+  if (pair_j.size() != pair_i.size() || pair_xi.size() != pair_i.size() ||
+      pair_h.size() != pair_i.size())
+    throw InputError(path + ": corrupt checkpoint");
+  s.m_pairs.resize(pair_i.size());
+  for (std::size_t e = 0; e < pair_i.size(); ++e) {
+    if (pair_i[e] >= pair_j[e] || pair_j[e] >= s.size() || (e > 0 && pair_i[e] < pair_i[e - 1]))
+      throw InputError(path + ": corrupt checkpoint (neighbour list)");
+    s.m_pairs[e].i = pair_i[e];
+    s.m_pairs[e].j = pair_j[e];
+    s.m_pairs[e].xi = pair_xi[e];
+    s.m_pairs[e].h = pair_h[e];
+  }
   s.finish_pairs();
+  s.m_view.resize(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) s.refresh_view(k);
   s.m_reference = std::move(reference);
   s.m_lattice_drift = drift;
   s.m_shear_drift = shear_drift;

@@ -41,6 +41,9 @@ class Simulation {
 
   /// Advances one time step. Throws Divergence.
   void step();
+  /// Advances `steps` time steps in one parallel region (the threads of OpenMP), as `steps`
+  /// calls of step() would, bit for bit. Throws Divergence, with the state of the failed step.
+  void advance(std::int64_t steps);
 
   const SimParameters& parameters() const { return m_parameters; }
   const ContactScales& scales() const { return m_scales; }
@@ -92,12 +95,28 @@ class Simulation {
   void rebuild_pairs();
   /// Derives pair constants, result arrays and per-grain lists from m_pair_i/j/xi.
   void finish_pairs();
-  /// Pair forces, per-grain sums and stress; with `kick`, also the closing half kick of
-  /// velocity Verlet (so the kinetic stress uses the full-step velocities).
+  /// Number of fixed grain blocks of the force loop.
+  std::size_t blocks() const;
+  /// Pair forces of the pairs whose i lies in blocks [block_begin, block_end), added to the
+  /// block sums; sets `diverged` on a non-finite force or an overlap beyond half a radius.
+  void pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged);
+  /// Per-grain totals of those blocks, with `kick` the closing half kick of velocity Verlet
+  /// (so that the kinetic stress uses the full-step velocities), and the kinetic stress.
+  void grain_totals(std::size_t block_begin, std::size_t block_end, bool kick);
+  /// Throws Divergence naming the first pair that went wrong.
+  void check_divergence() const;
+  /// Stress (total and contact part) from the block sums, in block order.
+  void sum_stress(double* total, double* contact) const;
+  /// All of the above, on one thread (the start of a run).
   void compute_forces(bool kick);
-  /// Opening half kick, pressure control, drift, Lees–Edwards wrap; returns whether the
-  /// Verlet list must be rebuilt.
-  bool kick_and_drift();
+  /// The cell after the pressure control of one step.
+  Box next_box(double stress_yy, std::int64_t step, double& height_rate) const;
+  /// Opening half kick, affine dilation, drift and Lees–Edwards wrap of grains [first, last)
+  /// into `box`; returns their largest squared displacement since the last rebuild.
+  double drift(std::size_t first, std::size_t last, const Box& box);
+  /// Adopts the new cell; returns whether the Verlet list must be rebuilt.
+  bool commit_drift(const Box& box, double height_rate, double max_move2);
+  void finish_step();
 
   SimParameters m_parameters;
   ContactScales m_scales{};
@@ -115,16 +134,39 @@ class Simulation {
   std::vector<std::int64_t> m_id;
   std::vector<std::uint32_t> m_original;
 
-  // Verlet list: pairs i < j in (i, j) order, with their tangential spring and constants.
-  std::vector<std::uint32_t> m_pair_i, m_pair_j;
-  std::vector<double> m_pair_xi;
+  // Verlet list: pairs i < j, sorted by i, each with its tangential spring and the results of
+  // the last force evaluation, in one cache line (the pair loop streams through them).
+  struct alignas(64) Pair {
+    std::uint32_t i = 0, j = 0;
+    double xi = 0.0;          ///< accumulated tangential displacement (the spring)
+    double h = 0.0;           ///< overlap at the last evaluation (> 0: in contact)
+    Vec2 force{};             ///< on j from i
+    double fn = 0.0, ft = 0.0;
+  };
+  std::vector<Pair> m_pairs;
   std::vector<PairConstants> m_pair_constants;
-  // Per-pair results of the last force evaluation.
-  std::vector<Vec2> m_pair_force;       ///< on j from i
-  std::vector<double> m_pair_fn, m_pair_ft, m_pair_h;
+  // What the pair loop reads of a grain, in one cache line; written by the drift.
+  struct alignas(64) GrainView {
+    Vec2 position{};
+    Vec2 velocity{};      ///< at t + dt/2 (velocity Verlet)
+    Vec2 velocity_end{};  ///< predicted at t + dt with the last forces
+    double spin = 0.0;    ///< ω r
+    double radius = 0.0;
+  };
+  std::vector<GrainView> m_view;
+  /// Refreshes m_view[k] from the per-grain arrays.
+  void refresh_view(std::size_t k);
   std::vector<std::array<double, 4>> m_partial;  ///< fixed-block stress sums
-  // Pairs of each grain, CSR, each entry a pair index tagged with whether the grain is j.
-  std::vector<std::uint32_t> m_grain_offset, m_grain_pairs;
+  // Pairs of each grain: as i, the range m_first_i[k] .. m_first_i[k + 1]; as j across grain
+  // blocks, listed (CSR) in m_cross_offset / m_cross_pairs.
+  std::vector<std::uint32_t> m_first_i, m_cross_offset, m_cross_pairs;
+  /// Force and Σ f_t summed on each grain within its block (one spare slot per block at the
+  /// end, for the contributions that go to another block).
+  struct Sum { Vec2 force; double ft; };
+  std::vector<Sum> m_sum;
+  /// The threads' shares of the blocks at the end of the last advance (not state: the results
+  /// do not depend on them).
+  std::vector<std::size_t> m_share;
   // Rebuild bookkeeping.
   std::vector<Vec2> m_reference;
   double m_lattice_drift = 0.0;  ///< |ΔH| accumulated since the last rebuild
