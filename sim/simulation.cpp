@@ -550,23 +550,38 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
   const double dt = m_scales.dt, half_dt = 0.5 * dt, rate = m_scales.shear_rate;
   const double old_height = m_box.height(), new_height = box.height();
   const double scale = new_height / old_height;
+  const double jump = rate * new_height, shift = 0.5 * (old_height - new_height);
+  // Raw, unaliased pointers: otherwise every store through one array reloads the others.
+  Vec2* __restrict velocity = m_velocity.data();
+  Vec2* __restrict position = m_position.data();
+  double* __restrict omega = m_omega.data();
+  GrainView* __restrict view = m_view.data();
+  const Vec2* __restrict force = m_force.data();
+  const Vec2* __restrict reference = m_reference.data();
+  const double* __restrict torque = m_torque.data();
+  const double* __restrict inverse_mass = m_inverse_mass.data();
+  const double* __restrict inverse_inertia = m_inverse_inertia.data();
+  const double* __restrict radius = m_radius.data();
+  const Box cell = box;
   double largest = 0.0;
   for (std::size_t k = first; k < last; ++k) {
-    Vec2& v = m_velocity[k];
-    const double kick = half_dt * m_inverse_mass[k];
-    v += kick * m_force[k];
-    m_omega[k] += half_dt * m_inverse_inertia[k] * m_torque[k];
-    Vec2& r = m_position[k];
+    const double kick = half_dt * inverse_mass[k];
+    const Vec2 f = force[k];
+    Vec2 v = velocity[k] + kick * f;
+    const double w = omega[k] + half_dt * inverse_inertia[k] * torque[k];
+    Vec2 r = position[k];
     // Grains follow the cell affinely in y, and the mean shear flow with them.
     const double y_old = r.y;
     r.y *= scale;
-    v.x += rate * ((r.y - 0.5 * new_height) - (y_old - 0.5 * old_height));
+    v.x += rate * ((r.y - y_old) + shift);
     r += dt * v;
-    const Crossings c = box.wrap(r);
-    v.x -= c.y * rate * new_height;  // Lees–Edwards velocity jump
+    v.x -= cell.wrap(r).y * jump;  // Lees–Edwards velocity jump
     int row;
-    largest = std::max(largest, norm2(box.minimum_image_in_cell(r - m_reference[k], row)));
-    m_view[k] = {r, v, v + kick * m_force[k], m_omega[k] * m_radius[k], m_radius[k]};
+    largest = std::max(largest, norm2(cell.minimum_image_in_cell(r - reference[k], row)));
+    velocity[k] = v;
+    position[k] = r;
+    omega[k] = w;
+    view[k] = {r, v, v + kick * f, w * radius[k], radius[k]};
   }
   return largest;
 }
