@@ -185,54 +185,83 @@ void Simulation::refresh_view(std::size_t k) {
 }
 
 void Simulation::rebuild_pairs() {
+  rebuild_begin();
+  rebuild_search(0, m_rebuild.chunks);
+  rebuild_end();
+}
+
+namespace {
+/// Grains per chunk of the candidate search (the unit of its parallel work).
+constexpr std::size_t search_chunk = 256;
+}  // namespace
+
+void Simulation::rebuild_begin() {
+  Rebuild& w = m_rebuild;
   const std::size_t n = size();
   const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
-  const double reach = 2.0 * max_radius + m_parameters.skin;
+  w.reach = 2.0 * max_radius + m_parameters.skin;
+  const double reach = w.reach;
   const double length = m_box.length(), height = m_box.height();
   if (!(3.0 * reach <= length) || !(3.0 * reach <= height))
     throw Divergence(m_step, "the cell (" + show(length) + " x " + show(height) +
                                  ") became smaller than 3 interaction ranges");
   // Springs and previous overlaps of the old list, keyed by the grains' original indices so
   // that they survive the reordering below.
-  auto key = [&](std::uint32_t a, std::uint32_t b) {
-    const std::uint64_t x = m_original[a], y = m_original[b];
-    return x < y ? (x << 32) | y : (y << 32) | x;
-  };
-  struct History { std::uint64_t key; double xi, h; };
-  std::vector<History> history;
+  w.history.clear();
   for (const Pair& q : m_pairs)
-    if (q.xi != 0.0 || q.h > 0.0) history.push_back({key(q.i, q.j), q.xi, q.h});
-  std::sort(history.begin(), history.end(), [](const History& u, const History& v) { return u.key < v.key; });
+    if (q.xi != 0.0 || q.h > 0.0) w.history.push_back({pair_key(q.i, q.j), q.xi, q.h});
+  std::sort(w.history.begin(), w.history.end(),
+            [](const Rebuild::History& u, const Rebuild::History& v) { return u.key < v.key; });
 
-  const int nx = static_cast<int>(length / reach), ny = static_cast<int>(height / reach);
-  const double wx = length / nx, wy = height / ny;
-  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(nx) * ny + 1, 0), cell_of(n), order(n);
+  w.nx = static_cast<int>(length / reach);
+  w.ny = static_cast<int>(height / reach);
+  const int nx = w.nx, ny = w.ny;
+  w.wx = length / nx;
+  const double wy = height / ny;
+  w.cell_start.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
+  w.cell_of.resize(n);
+  std::vector<std::uint32_t> order(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const int cx = std::min(nx - 1, static_cast<int>(m_position[k].x / wx));
+    const int cx = std::min(nx - 1, static_cast<int>(m_position[k].x / w.wx));
     const int cy = std::min(ny - 1, static_cast<int>(m_position[k].y / wy));
-    cell_of[k] = static_cast<std::uint32_t>(cy * nx + cx);
-    ++cell_start[cell_of[k] + 1];
+    w.cell_of[k] = static_cast<std::uint32_t>(cy * nx + cx);
+    ++w.cell_start[w.cell_of[k] + 1];
   }
-  for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
+  for (std::size_t c = 1; c < w.cell_start.size(); ++c) w.cell_start[c] += w.cell_start[c - 1];
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) order[fill[cell_of[k]]++] = static_cast<std::uint32_t>(k);
+    std::vector<std::uint32_t> fill(w.cell_start.begin(), w.cell_start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) order[fill[w.cell_of[k]]++] = static_cast<std::uint32_t>(k);
   }
   // Grains of a cell become contiguous in memory (the cache locality the pair loop needs).
   sort_spatially(order);
-  for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
-    for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) cell_of[k] = static_cast<std::uint32_t>(c);
+  for (std::size_t c = 0; c + 1 < w.cell_start.size(); ++c)
+    for (std::uint32_t k = w.cell_start[c]; k < w.cell_start[c + 1]; ++k) w.cell_of[k] = static_cast<std::uint32_t>(c);
+  w.chunks = (n + search_chunk - 1) / search_chunk;
+  w.found.resize(w.chunks);
+}
 
+std::uint64_t Simulation::pair_key(std::uint32_t a, std::uint32_t b) const {
+  const std::uint64_t x = m_original[a], y = m_original[b];
+  return x < y ? (x << 32) | y : (y << 32) | x;
+}
+
+void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk) {
+  const Rebuild& w = m_rebuild;
+  const std::size_t n = size();
+  const int nx = w.nx, ny = w.ny;
+  const double reach = w.reach, wx = w.wx;
+  const auto& cell_start = w.cell_start;
+  const auto& cell_of = w.cell_of;
   // Candidates j > i from the three rows around i; across the top (bottom) boundary the row of
   // images is shifted by +δ (−δ), so the x range of cells to visit moves with it. Pairs across
   // that boundary also move apart by the change of δ, which the displacements do not see; they
   // are listed within a window widened by m_shear_margin along x, so that shear alone forces a
-  // rebuild only once δ has moved by skin + margin (see kick_and_drift).
+  // rebuild only once δ has moved by skin + margin (see commit_drift).
   const double margin = m_shear_margin;
-  const std::size_t chunk = 1024, chunks = (n + chunk - 1) / chunk;
-  std::vector<std::vector<std::uint32_t>> chunk_i(chunks), chunk_j(chunks);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t c0 = 0; c0 < chunks; ++c0) {
+  const std::size_t chunk = search_chunk;
+  for (std::size_t c0 = first_chunk; c0 < last_chunk; ++c0) {
+    std::vector<Pair>& found = m_rebuild.found[c0];
+    found.clear();
     std::vector<std::uint32_t> mine;
     for (std::size_t i = c0 * chunk; i < std::min(n, (c0 + 1) * chunk); ++i) {
       const Vec2 ri = m_position[i];
@@ -264,29 +293,29 @@ void Simulation::rebuild_pairs() {
       std::sort(mine.begin(), mine.end());
       mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
       for (std::uint32_t j : mine) {
-        chunk_i[c0].push_back(static_cast<std::uint32_t>(i));
-        chunk_j[c0].push_back(j);
+        // The spring and overlap of the pair, if it was listed before.
+        Pair q;
+        q.i = static_cast<std::uint32_t>(i);
+        q.j = j;
+        const std::uint64_t k = pair_key(q.i, q.j);
+        const auto it = std::lower_bound(w.history.begin(), w.history.end(), k,
+                                         [](const Rebuild::History& u, std::uint64_t v) { return u.key < v; });
+        if (it != w.history.end() && it->key == k) {
+          q.xi = it->xi;
+          q.h = it->h;
+        }
+        found.push_back(q);
       }
     }
   }
+}
+
+void Simulation::rebuild_end() {
   std::size_t total = 0;
-  for (const auto& c : chunk_i) total += c.size();
+  for (const auto& c : m_rebuild.found) total += c.size();
   m_pairs.clear();
   m_pairs.reserve(total);
-  for (std::size_t c0 = 0; c0 < chunks; ++c0)
-    for (std::size_t e = 0; e < chunk_i[c0].size(); ++e) {
-      Pair q;
-      q.i = chunk_i[c0][e];
-      q.j = chunk_j[c0][e];
-      const std::uint64_t k = key(q.i, q.j);
-      const auto it = std::lower_bound(history.begin(), history.end(), k,
-                                       [](const History& u, std::uint64_t v) { return u.key < v; });
-      if (it != history.end() && it->key == k) {
-        q.xi = it->xi;
-        q.h = it->h;
-      }
-      m_pairs.push_back(q);
-    }
+  for (const auto& c : m_rebuild.found) m_pairs.insert(m_pairs.end(), c.begin(), c.end());
   finish_pairs();
 }
 
@@ -624,7 +653,7 @@ class SpinBarrier {
       return;
     }
     for (unsigned spins = 0; m_generation.load(std::memory_order_acquire) == generation; ++spins) {
-      if (spins < (1u << 14)) __builtin_ia32_pause();
+      if (spins < (1u << 17)) __builtin_ia32_pause();
       else std::this_thread::yield();
     }
   }
@@ -646,6 +675,7 @@ void Simulation::advance(std::int64_t steps) {
   std::vector<char> diverged(static_cast<std::size_t>(threads) * 64, 0);
   std::exception_ptr failure;
   std::atomic<bool> failed{false};
+  bool rebuild = false;  // written by thread 0 before a barrier, read after it
   const std::int64_t start = m_step;
   // One parallel region for all the steps; every phase works on fixed blocks of grains (the
   // thread's share of them), so the results do not depend on the number of threads.
@@ -682,7 +712,8 @@ void Simulation::advance(std::int64_t steps) {
         double max_move2 = 0.0;
         for (int u = 0; u < threads; ++u) max_move2 = std::max(max_move2, largest[8 * u]);
         try {
-          if (commit_drift(box, height_rate, max_move2)) rebuild_pairs();
+          rebuild = commit_drift(box, height_rate, max_move2);
+          if (rebuild) rebuild_begin();
         } catch (...) {
           failure = std::current_exception();
           failed.store(true, std::memory_order_relaxed);
@@ -690,6 +721,14 @@ void Simulation::advance(std::int64_t steps) {
       }
       barrier.wait();
       if (failed.load(std::memory_order_relaxed)) break;
+      if (rebuild) {
+        // The candidate search on all threads, the rest of the rebuild on one.
+        const std::size_t chunks = m_rebuild.chunks;
+        rebuild_search(chunks * t / threads, chunks * (t + 1) / threads);
+        barrier.wait();
+        if (t == 0) rebuild_end();
+        barrier.wait();
+      }
       bool mine = false;
       clock = omp_get_wtime();
       pair_forces(own_begin, own_end, mine);

@@ -93,6 +93,14 @@ class Simulation {
   /// Reorders every per-grain array so that grains sharing a cell are neighbours in memory.
   void sort_spatially(const std::vector<std::uint32_t>& order);
   void rebuild_pairs();
+  /// The three parts of rebuild_pairs: checks, old springs, cells and the spatial sort (one
+  /// thread); the candidate search of chunks [first_chunk, last_chunk) (any thread); the new
+  /// list (one thread).
+  void rebuild_begin();
+  void rebuild_search(std::size_t first_chunk, std::size_t last_chunk);
+  void rebuild_end();
+  /// Key of a pair by the grains' original indices (stable across the spatial sort).
+  std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) const;
   /// Derives pair constants, result arrays and per-grain lists from m_pair_i/j/xi.
   void finish_pairs();
   /// Number of fixed grain blocks of the force loop.
@@ -164,6 +172,17 @@ class Simulation {
   /// end, for the contributions that go to another block).
   struct Sum { Vec2 force; double ft; };
   std::vector<Sum> m_sum;
+  /// Work of a rebuild between its parts.
+  struct Rebuild {
+    struct History { std::uint64_t key; double xi, h; };
+    std::vector<History> history;  ///< springs of the old list, sorted by key
+    std::vector<std::uint32_t> cell_start, cell_of;
+    int nx = 0, ny = 0;
+    double wx = 0.0, reach = 0.0;
+    std::size_t chunks = 0;
+    std::vector<std::vector<Pair>> found;  ///< the new pairs of each chunk
+  };
+  Rebuild m_rebuild;
   /// The threads' shares of the blocks at the end of the last advance (not state: the results
   /// do not depend on them).
   std::vector<std::size_t> m_share;

@@ -5,6 +5,10 @@
 # about 4e7 particle-steps from it at I = 0.1, eta = 0 and eta = 1, on 1 and 2 threads, and
 # LAMMPS (Debian's lmp, pair gran/hooke/history, fix deform xy erate remap v, fix nve/sphere)
 # runs the same grains, stiffness, damping, friction and time step on 1 process.
+# Every gs-sim figure is the best of REPEAT runs (default 2), taken in turn, because these
+# machines are noisy. The "2 processes" line runs two single-thread gs-sim at once: their
+# summed throughput over one alone is what two cores of this machine give to independent work,
+# the ceiling of any 2-thread speed-up here.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$root/build}
@@ -12,36 +16,61 @@ work=${2:-$root/build/bench}
 shift $(( $# > 2 ? 2 : $# )) || true
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(1000 4000 16000 64000)
+repeat=${REPEAT:-2}
 mkdir -p "$work"
 sim=$build/gs-sim
 have_lammps=0
 command -v lmp >/dev/null && have_lammps=1
 rate=0.1
+mps() {  # throughput of a summary file, in millions
+  /usr/bin/python3 -c "import json; print('%.2f' % (json.load(open('$1'))['particle_steps_per_second'] / 1e6))"
+}
+best() { printf '%s\n' "$@" | sort -g | tail -1; }
+ratio() { /usr/bin/python3 -c "print('%.2f' % ($1 / $2))"; }
 printf '%-7s %-4s %-8s %-14s %s\n' N eta threads "Mparticle-steps/s" note
 for n in "${sizes[@]}"; do
   prep=$work/prep$n.h5
   [ -e "$prep" ] || "$sim" -N "$n" --strain 1.2 --pressure-damping 10 --initial-solid-fraction 0.5 \
     --frame-every 0.6 -q -o "$prep"
   steps=$(( 40000000 / n ))
+  # strain = steps x shear rate x dt; dt from the prepared run's parameters
+  dt=$(/usr/bin/python3 -c "import h5py; print(h5py.File('$prep')['parameters'].attrs['time_step_absolute'].decode())")
+  strain=$(/usr/bin/python3 -c "print($steps * $rate * $dt)")
+  run() {  # eta threads tag
+    "$sim" --init "$prep" --cohesion-number "$1" --strain "$strain" --frame-every 100 \
+      --observe-every 100 --threads "$2" -q -o "$work/run$3.gs" --summary "$work/summary$3.json"
+  }
+  declare -A result=()
+  for r in $(seq "$repeat"); do
+    for eta in 0 1; do
+      for threads in 1 2; do
+        run "$eta" "$threads" a
+        result[$eta.$threads]="${result[$eta.$threads]:-} $(mps "$work/summarya.json")"
+      done
+    done
+    run 0 1 a & run 0 1 b & wait
+    result[pair]="${result[pair]:-} $(/usr/bin/python3 -c "print('%.2f' % ($(mps "$work/summarya.json") + $(mps "$work/summaryb.json")))")"
+  done
   for eta in 0 1; do
     for threads in 1 2; do
-      # strain = steps x shear rate x dt; dt from the prepared run's parameters
-      dt=$(/usr/bin/python3 -c "import h5py; print(h5py.File('$prep')['parameters'].attrs['time_step_absolute'].decode())")
-      strain=$(/usr/bin/python3 -c "print($steps * $rate * $dt)")
-      OMP_WAIT_POLICY=active "$sim" --init "$prep" --cohesion-number "$eta" --strain "$strain" \
-        --frame-every 100 --observe-every 100 --threads "$threads" -q -o "$work/run.gs" \
-        --summary "$work/summary.json"
-      mps=$(/usr/bin/python3 -c "import json; print('%.2f' % (json.load(open('$work/summary.json'))['particle_steps_per_second'] / 1e6))")
-      printf '%-7s %-4s %-8s %-14s\n' "$n" "$eta" "$threads" "$mps"
-      echo "$n $eta $threads $mps" >>"$work/gs-sim.txt"
+      v=$(best ${result[$eta.$threads]})
+      printf '%-7s %-4s %-8s %-14s %s\n' "$n" "$eta" "$threads" "$v" "best of:${result[$eta.$threads]}"
+      echo "$n $eta $threads $v" >>"$work/gs-sim.txt"
     done
   done
+  pair=$(best ${result[pair]})
+  printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 "2x1" "$pair" "2 processes of 1 thread at once, summed; best of:${result[pair]}"
+  one=$(best ${result[0.1]})
+  summary="speed-up on 2 threads $(ratio "$(best ${result[0.2]})" "$one") (eta 0), $(ratio "$(best ${result[1.2]})" "$(best ${result[1.1]})") (eta 1); 2 processes $(ratio "$pair" "$one")"
   if [ "$have_lammps" -eq 1 ]; then
     /usr/bin/python3 "$root/tests/bench/lammps_scene.py" "$prep" "$work" "$steps"
     lmp -in "$work/in.scene" -log "$work/lammps.log" -screen none >/dev/null
     loop=$(awk '/^Loop time of/ {print $4}' "$work/lammps.log")
-    mps=$(/usr/bin/python3 -c "print('%.2f' % ($n * $steps / $loop / 1e6))")
-    printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 1 "$mps" "LAMMPS gran/hooke/history, nve/sphere"
-    echo "$n lammps 1 $mps" >>"$work/gs-sim.txt"
+    lammps=$(/usr/bin/python3 -c "print('%.2f' % ($n * $steps / $loop / 1e6))")
+    printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 1 "$lammps" "LAMMPS gran/hooke/history, nve/sphere"
+    echo "$n lammps 1 $lammps" >>"$work/gs-sim.txt"
+    summary="gs-sim/LAMMPS on 1 thread $(ratio "$one" "$lammps"); $summary"
   fi
+  echo "# N = $n: $summary"
+  unset result
 done
