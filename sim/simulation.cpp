@@ -80,9 +80,7 @@ void Simulation::initialise_derived() {
            m_parameters.friction};
   const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
   const double reach = 2.0 * max_radius + m_parameters.skin;
-  // Shear margin of the pairs across the Lees–Edwards boundary: 5 % of H (at least one
-  // diameter) lists about 5 % more pairs and cuts shear-driven rebuilds about tenfold.
-  m_shear_margin = std::min(std::max(1.0, 0.05 * m_box.height()), 0.25 * m_box.length());
+  m_reach = reach;
   if (!(3.0 * reach <= m_box.length()) || !(3.0 * reach <= m_box.height()))
     throw UsageError("the cell " + show(m_box.length()) + " x " + show(m_box.height()) +
                      " is too small for the neighbour search (needs 3 (d_max + skin) = " +
@@ -253,11 +251,7 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
   const auto& cell_start = w.cell_start;
   const auto& cell_of = w.cell_of;
   // Candidates j > i from the three rows around i; across the top (bottom) boundary the row of
-  // images is shifted by +δ (−δ), so the x range of cells to visit moves with it. Pairs across
-  // that boundary also move apart by the change of δ, which the displacements do not see; they
-  // are listed within a window widened by m_shear_margin along x, so that shear alone forces a
-  // rebuild only once δ has moved by skin + margin (see commit_drift).
-  const double margin = m_shear_margin;
+  // images is shifted by +δ (−δ), so the x range of cells to visit moves with it.
   const std::size_t chunk = search_chunk;
   for (std::size_t c0 = first_chunk; c0 < last_chunk; ++c0) {
     std::vector<Pair>& found = m_rebuild.found[c0];
@@ -272,11 +266,9 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
         double shift = 0.0;
         if (row == ny) { row = 0; shift = m_box.offset(); }
         if (row == -1) { row = ny - 1; shift = -m_box.offset(); }
-        const bool across = row != cy + dy;
-        const double widen = across ? margin : 0.0;
-        // Image x = x_j + shift must lie within reach (+ margin across) of x_i.
-        const int first = static_cast<int>(std::floor((ri.x - shift - reach - widen) / wx));
-        const int last = static_cast<int>(std::floor((ri.x - shift + reach + widen) / wx));
+        // Image x = x_j + shift must lie within reach of x_i.
+        const int first = static_cast<int>(std::floor((ri.x - shift - reach) / wx));
+        const int last = static_cast<int>(std::floor((ri.x - shift + reach) / wx));
         for (int c = first; c <= last && c < first + nx; ++c) {
           const int cx = ((c % nx) + nx) % nx;
           const std::size_t bin = static_cast<std::size_t>(row * nx + cx);
@@ -284,8 +276,7 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
             if (j <= i) continue;
             const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
             int image_row;
-            Vec2 d = m_box.minimum_image_in_cell(m_position[j] - ri, image_row);
-            if (image_row != 0) d.x = std::max(0.0, std::abs(d.x) - margin);
+            const Vec2 d = m_box.minimum_image_in_cell(m_position[j] - ri, image_row);
             if (norm2(d) < cutoff * cutoff) mine.push_back(j);
           }
         }
@@ -357,9 +348,9 @@ void Simulation::finish_pairs() {
   for (std::size_t p = 0; p < pairs; ++p)
     if (m_pairs[p].i / grain_block != m_pairs[p].j / grain_block)
       m_cross_pairs[fill[m_pairs[p].j]++] = static_cast<std::uint32_t>(p);
-  m_reference = m_position;
-  m_lattice_drift = 0.0;
-  m_shear_drift = 0.0;
+  m_peculiar.assign(n, Vec2{});
+  m_reference_height = m_box.height();
+  m_strain_since_rebuild = 0.0;
   ++m_rebuilds;
 }
 
@@ -380,15 +371,11 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pai
   const Vec2 a{m_box.length(), 0.0}, b{m_box.offset(), m_box.height()};
   for (std::uint32_t i = 0; i < size(); ++i)
     for (std::uint32_t j = i + 1; j < size(); ++j) {
-      // Search the images explicitly rather than trusting the minimum image; images in the
-      // rows above and below count within the x-widened window of the shear margin.
+      // Search the images explicitly rather than trusting the minimum image.
       double best = 1e300;
       for (int u = -2; u <= 2; ++u)
-        for (int v = -2; v <= 2; ++v) {
-          Vec2 d = position[j] - position[i] + double(u) * a + double(v) * b;
-          if (v != 0) d.x = std::max(0.0, std::abs(d.x) - m_shear_margin);
-          best = std::min(best, norm2(d));
-        }
+        for (int v = -2; v <= 2; ++v)
+          best = std::min(best, norm2(position[j] - position[i] + double(u) * a + double(v) * b));
       const double cutoff = radius[i] + radius[j] + m_parameters.skin;
       if (best < cutoff * cutoff) out.emplace_back(i, j);
     }
@@ -586,7 +573,7 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
   double* __restrict omega = m_omega.data();
   GrainView* __restrict view = m_view.data();
   const Vec2* __restrict force = m_force.data();
-  const Vec2* __restrict reference = m_reference.data();
+  Vec2* __restrict peculiar = m_peculiar.data();
   const double* __restrict torque = m_torque.data();
   const double* __restrict inverse_mass = m_inverse_mass.data();
   const double* __restrict inverse_inertia = m_inverse_inertia.data();
@@ -603,10 +590,13 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
     const double y_old = r.y;
     r.y *= scale;
     v.x += rate * ((r.y - y_old) + shift);
+    // The displacement apart from the mean flow (shear and dilation), which sets how far pair
+    // separations can have moved since the last rebuild (commit_drift).
+    const Vec2 u = peculiar[k] + dt * Vec2{v.x - rate * (r.y - 0.5 * new_height), v.y};
+    peculiar[k] = u;
+    largest = std::max(largest, norm2(u));
     r += dt * v;
     v.x -= cell.wrap(r).y * jump;  // Lees–Edwards velocity jump
-    int row;
-    largest = std::max(largest, norm2(cell.minimum_image_in_cell(r - reference[k], row)));
     velocity[k] = v;
     position[k] = r;
     omega[k] = w;
@@ -616,15 +606,21 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
 }
 
 bool Simulation::commit_drift(const Box& box, double height_rate, double max_move2) {
-  const double old_height = m_box.height();
   m_box = box;
   m_height_rate = height_rate;
-  m_shear_drift += std::abs(m_scales.shear_rate * box.height() * m_scales.dt);
-  m_lattice_drift += std::abs(box.height() - old_height);
-  // A pair's separation changes by at most both displacements plus, across the boundary, the
-  // change of the image lattice b = (δ, H); δ is allowed the extra shear margin.
-  const double moved = 2.0 * std::sqrt(max_move2) + m_lattice_drift;
-  return moved >= m_parameters.skin || moved + m_shear_drift >= m_parameters.skin + m_shear_margin;
+  m_strain_since_rebuild += std::abs(m_scales.shear_rate * m_scales.dt);
+  // Over the steps since the rebuild, the separation of two grains changes by the difference
+  // of their displacements apart from the mean flow (each at most U) and by the mean flow
+  // itself, the shear γ and the dilation s = H/H_ref − 1 acting on the separation. A pair
+  // that was not listed (|r| ≥ r_i + r_j + skin) is still apart while
+  //   skin ≥ 2U (1 + γ) + (γ (1 + s) + s) (d_max + skin).
+  // Across the Lees–Edwards boundary the same holds: the image row moves with the mean flow.
+  // Measured in the laboratory frame instead, the mean flow γ̇H/2 at the top and bottom of a
+  // tall cell forced a rebuild every few tens of steps.
+  const double gamma = m_strain_since_rebuild;
+  const double dilation = std::abs(box.height() / m_reference_height - 1.0);
+  const double affine = (gamma * (1.0 + dilation) + dilation) * m_reach;
+  return 2.0 * std::sqrt(max_move2) * (1.0 + gamma) + affine >= m_parameters.skin;
 }
 
 void Simulation::finish_step() {
@@ -905,7 +901,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
       pair_h.push_back(q.h);
     }
     out.put(pair_i); out.put(pair_j); out.put(pair_xi); out.put(pair_h);
-    out.put(m_reference); out.put(m_lattice_drift); out.put(m_shear_drift); out.put(m_shear_margin);
+    out.put(m_peculiar); out.put(m_reference_height); out.put(m_strain_since_rebuild);
     out.put(std::vector<double>(m_stress, m_stress + 4));
     out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
     out.put(extra);
@@ -951,8 +947,8 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   std::vector<double> pair_xi, pair_h;
   in.get(pair_i); in.get(pair_j); in.get(pair_xi); in.get(pair_h);
   std::vector<Vec2> reference;
-  double drift, shear_drift, shear_margin;
-  in.get(reference); in.get(drift); in.get(shear_drift); in.get(shear_margin);
+  double reference_height, strain_since;
+  in.get(reference); in.get(reference_height); in.get(strain_since);
   std::vector<double> stress, contact_stress;
   in.get(stress);
   in.get(contact_stress);
@@ -960,7 +956,6 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   auto forces = s.m_force;
   auto torques = s.m_torque;
   s.initialise_derived();
-  s.m_shear_margin = shear_margin;  // fixed at the start of the run, not by the current H
   s.m_force = std::move(forces);
   s.m_torque = std::move(torques);
   // Rebuild the derived pair data from the saved list, then restore the list bookkeeping so
@@ -980,9 +975,10 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.finish_pairs();
   s.m_view.resize(s.size());
   for (std::size_t k = 0; k < s.size(); ++k) s.refresh_view(k);
-  s.m_reference = std::move(reference);
-  s.m_lattice_drift = drift;
-  s.m_shear_drift = shear_drift;
+  if (reference.size() != s.size()) throw InputError(path + ": corrupt checkpoint");
+  s.m_peculiar = std::move(reference);
+  s.m_reference_height = reference_height;
+  s.m_strain_since_rebuild = strain_since;
   if (stress.size() != 4 || contact_stress.size() != 4) throw InputError(path + ": corrupt checkpoint");
   std::copy(stress.begin(), stress.end(), s.m_stress);
   std::copy(contact_stress.begin(), contact_stress.end(), s.m_contact_stress);

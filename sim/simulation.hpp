@@ -74,9 +74,8 @@ class Simulation {
   std::vector<double> masses() const { return original_order(m_mass); }
   /// Neighbour pairs (i < j, original indices, sorted) currently in the Verlet list.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> neighbour_pairs() const;
-  /// All pairs closer than r_i + r_j + skin (across the Lees–Edwards boundary: within that
-  /// distance of a segment of half-length shear margin along x), by brute force over every
-  /// pair and image (original indices).
+  /// All pairs closer than r_i + r_j + skin, by brute force over every pair and image
+  /// (original indices).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs() const;
   std::size_t rebuild_count() const { return m_rebuilds; }
 
@@ -187,10 +186,10 @@ class Simulation {
   /// do not depend on them).
   std::vector<std::size_t> m_share;
   // Rebuild bookkeeping.
-  std::vector<Vec2> m_reference;
-  double m_lattice_drift = 0.0;  ///< |ΔH| accumulated since the last rebuild
-  double m_shear_drift = 0.0;    ///< |Δδ| accumulated since the last rebuild
-  double m_shear_margin = 1.0;   ///< extra x reach of pairs across the Lees–Edwards boundary
+  std::vector<Vec2> m_peculiar;        ///< displacement apart from the mean flow since the rebuild
+  double m_reference_height = 1.0;     ///< H at the last rebuild
+  double m_strain_since_rebuild = 0.0;  ///< shear strain since the last rebuild
+  double m_reach = 1.0;                ///< d_max + skin
   std::size_t m_rebuilds = 0;
 
   double m_stress[4] = {0, 0, 0, 0};

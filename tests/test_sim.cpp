@@ -154,8 +154,10 @@ TEST(Simulation, VerletListKeepsEveryContactWhileShearing) {
   Simulation s(p);
   for (int k = 0; k < 20000; ++k) {
     s.step();
-    if (k % 2000 != 0) continue;
-    // Every pair closer than contact must be in the list, whatever δ and H are now.
+    if (k % 50 != 0) continue;
+    // Every pair closer than contact must be in the list, whatever δ and H are now (the list
+    // is rebuilt by displacements apart from the mean flow, so a pair may drift far in the
+    // laboratory frame between rebuilds).
     const auto listed = s.neighbour_pairs();
     const std::set<std::pair<std::uint32_t, std::uint32_t>> in_list(listed.begin(), listed.end());
     const auto position = s.positions();
