@@ -321,10 +321,9 @@ void Simulation::finish_pairs() {
     const double dij = 4.0 * m_radius[q.i] * m_radius[q.j] / (m_radius[q.i] + m_radius[q.j]);
     m_pair_constants[p] = {2.0 * m_scales.damping_ratio * std::sqrt(reduced * kn),
                            m_scales.surface_energy * std::sqrt(2.0 * dij)};
-    // Results are recomputed; the previous overlap is kept (it tells a new contact).
-    q.force = {};
-    q.fn = q.ft = 0.0;
   }
+  // Results are recomputed; the previous overlap is kept (it tells a new contact).
+  m_pair_force.assign(pairs, PairForce{});
   // The pairs of grain k as i are the range m_first_i[k] .. m_first_i[k + 1] (the list is
   // sorted by i). A pair whose j lies in a later grain block than i is added to j after the
   // pair loop, from the per-grain list m_cross_offset / m_cross_pairs (in pair order).
@@ -341,13 +340,25 @@ void Simulation::finish_pairs() {
     m_first_i[k] += m_first_i[k - 1];
     m_cross_offset[k] += m_cross_offset[k - 1];
   }
-  m_cross_pairs.resize(m_cross_offset[n]);
+  const std::size_t crossing = m_cross_offset[n];
+  m_cross_slots.resize(crossing);
   m_partial.resize(2 * blocks());  // pair and kinetic stress of each block
-  m_sum.resize(n + blocks());      // one spare slot per block
+  m_sum.resize(n + blocks());      // one spare sum per block
+  m_cross.assign(crossing + blocks(), Cross{});
+  m_block_slot.assign(blocks() + 1, 0);
   std::vector<std::uint32_t> fill(m_cross_offset.begin(), m_cross_offset.end() - 1);
-  for (std::size_t p = 0; p < pairs; ++p)
-    if (m_pairs[p].i / grain_block != m_pairs[p].j / grain_block)
-      m_cross_pairs[fill[m_pairs[p].j]++] = static_cast<std::uint32_t>(p);
+  std::uint32_t slot = 0;
+  for (std::size_t p = 0; p < pairs; ++p) {
+    Pair& q = m_pairs[p];
+    if (q.i / grain_block != q.j / grain_block) {
+      m_cross_slots[fill[q.j]++] = slot;
+      q.slot = slot++;
+      ++m_block_slot[q.i / grain_block + 1];
+    } else {
+      q.slot = static_cast<std::uint32_t>(crossing + q.i / grain_block);
+    }
+  }
+  for (std::size_t b = 1; b < m_block_slot.size(); ++b) m_block_slot[b] += m_block_slot[b - 1];
   m_peculiar.assign(n, Vec2{});
   m_reference_height = m_box.height();
   m_strain_since_rebuild = 0.0;
@@ -395,7 +406,9 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   const ContactLaw law = m_law;
   const GrainView* view = m_view.data();
   Pair* pair = m_pairs.data();
+  PairForce* out = m_pair_force.data();
   Sum* sum = m_sum.data();
+  Cross* cross = m_cross.data();
   const PairConstants* constants = m_pair_constants.data();
   for (std::size_t block = block_begin; block < block_end; ++block) {
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
@@ -418,8 +431,9 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       const double dist2 = norm2(dr);
       active[count] = {static_cast<std::uint32_t>(p), row, dr.x, dr.y, dist2};
       count += (dist2 < reach * reach) | (q.h > 0);
-      q.force = {};
     }
+    // The block's cross slots hold last step's forces: a pair no longer touching adds 0.
+    std::fill(cross + m_block_slot[block], cross + m_block_slot[block + 1], Cross{});
     // Pass 2: the contact law on those pairs, in pair order, each force added at once to i and,
     // within the block, to j. Stress summed in registers and stored once per block.
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
@@ -445,7 +459,8 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
         // Opened during the last step: the spring is forgotten, and the pair gets the dashpot
         // impulse of the part of this window the contact still filled
         // (ContactLaw::dashpot_weight). Not a contact for the output.
-        q.xi = q.fn = q.ft = q.h = 0.0;
+        q.xi = q.h = 0.0;
+        out[c.p] = {};
         force = (ContactLaw::opened_weight(dist - reach, dh_dt, dt) * constants[c.p].damping * dh_dt) * n_ij;
       } else {
         const Vec2 t = perp(n_ij);
@@ -454,13 +469,12 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
         const auto f = law.evaluate(constants[c.p], h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
-        q.fn = f.normal_force;
-        q.ft = ft;
+        out[c.p] = {f.normal_force, ft};
         q.h = h;
         diverged |= !std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
                     h > 0.5 * std::min(a.radius, b.radius);
       }
-      q.force = force;
+      cross[q.slot] = {force, ft};  // the spare slot if j is in this block
       Sum& to_i = sum[q.i];
       to_i.force -= force;
       to_i.ft += ft;
@@ -478,7 +492,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
   const double half_dt = 0.5 * m_scales.dt;
   const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
   const std::size_t n = size(), blocks = this->blocks();
-  const Pair* pair = m_pairs.data();
+  const Cross* cross = m_cross.data();
   const Sum* sum = m_sum.data();
   for (std::size_t block = block_begin; block < block_end; ++block) {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
@@ -487,9 +501,9 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
       Vec2 f = sum[k].force;
       double ft = sum[k].ft;
       for (std::uint32_t e = m_cross_offset[k]; e < m_cross_offset[k + 1]; ++e) {
-        const Pair& q = pair[m_cross_pairs[e]];
-        f += q.force;
-        ft += q.ft;
+        const Cross& c = cross[m_cross_slots[e]];
+        f += c.force;
+        ft += c.ft;
       }
       // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
       const double torque = -m_radius[k] * ft;
@@ -509,9 +523,10 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
 }
 
 void Simulation::check_divergence() const {
-  for (const Pair& q : m_pairs) {
+  for (std::size_t p = 0; p < m_pairs.size(); ++p) {
+    const Pair& q = m_pairs[p];
     const std::uint32_t i = m_original[q.i], j = m_original[q.j];
-    if (!std::isfinite(q.fn) || !std::isfinite(q.ft))
+    if (!std::isfinite(m_pair_force[p].fn) || !std::isfinite(m_pair_force[p].ft))
       throw Divergence(m_step, "non-finite force between grains " + std::to_string(i) + " and " +
                                    std::to_string(j));
     if (q.h > 0.5 * std::min(m_radius[q.i], m_radius[q.j]))
@@ -792,7 +807,7 @@ Frame Simulation::frame() const {
     }
   std::sort(rows.begin(), rows.end(), [](const Row& u, const Row& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
   f.contacts.reserve(rows.size());
-  for (const Row& r : rows) f.contacts.push_back(r.i, r.j, m_pairs[r.p].fn, m_pairs[r.p].ft, m_pairs[r.p].h);
+  for (const Row& r : rows) f.contacts.push_back(r.i, r.j, m_pair_force[r.p].fn, m_pair_force[r.p].ft, m_pairs[r.p].h);
   return f;
 }
 

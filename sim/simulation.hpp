@@ -141,16 +141,19 @@ class Simulation {
   std::vector<std::int64_t> m_id;
   std::vector<std::uint32_t> m_original;
 
-  // Verlet list: pairs i < j, sorted by i, each with its tangential spring and the results of
-  // the last force evaluation, in one cache line (the pair loop streams through them).
-  struct alignas(64) Pair {
+  // Verlet list: pairs i < j, sorted by i, with their tangential spring; 32 bytes, what the
+  // first pass of the pair loop streams through.
+  struct Pair {
     std::uint32_t i = 0, j = 0;
+    std::uint32_t slot = 0;   ///< where its force goes for j: a cross slot, or a spare one
+    std::uint32_t unused = 0;
     double xi = 0.0;          ///< accumulated tangential displacement (the spring)
     double h = 0.0;           ///< overlap at the last evaluation (> 0: in contact)
-    Vec2 force{};             ///< on j from i
-    double fn = 0.0, ft = 0.0;
   };
   std::vector<Pair> m_pairs;
+  /// Normal and tangential force of each pair at the last evaluation (0 when apart).
+  struct PairForce { double fn = 0.0, ft = 0.0; };
+  std::vector<PairForce> m_pair_force;
   std::vector<PairConstants> m_pair_constants;
   // What the pair loop reads of a grain, in one cache line; written by the drift.
   struct alignas(64) GrainView {
@@ -164,9 +167,15 @@ class Simulation {
   /// Refreshes m_view[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
   std::vector<std::array<double, 4>> m_partial;  ///< fixed-block stress sums
-  // Pairs of each grain: as i, the range m_first_i[k] .. m_first_i[k + 1]; as j across grain
-  // blocks, listed (CSR) in m_cross_offset / m_cross_pairs.
-  std::vector<std::uint32_t> m_first_i, m_cross_offset, m_cross_pairs;
+  // Pairs of each grain: as i, the range m_first_i[k] .. m_first_i[k + 1]; as j, if i lies in
+  // an earlier block, through cross slots: the pair loop writes the force there, and the
+  // grain loop adds the slots listed (CSR) in m_cross_offset / m_cross_slots.
+  std::vector<std::uint32_t> m_first_i, m_cross_offset, m_cross_slots;
+  /// First cross slot of each block's pairs (they are numbered in pair order); the slots
+  /// after the last are the blocks' spare ones.
+  std::vector<std::uint32_t> m_block_slot;
+  struct Cross { Vec2 force; double ft; };
+  std::vector<Cross> m_cross;
   /// Force and Σ f_t summed on each grain within its block (one spare slot per block at the
   /// end, for the contributions that go to another block).
   struct Sum { Vec2 force; double ft; };
