@@ -87,8 +87,4 @@ Vec2 Box::from_fractional(Vec2 s) const {
   return {s.x * m_length + s.y * m_offset, s.y * m_height};
 }
 
-bool Box::contains(Vec2 r) const {
-  return r.x >= 0 && r.x < m_length && r.y >= 0 && r.y < m_height;
-}
-
 }  // namespace gs

@@ -41,7 +41,7 @@ class Box {
 
   /// Moves r into the primary cell in place, y first (shifting x by −δ per top crossing).
   Crossings wrap(Vec2& r) const {
-    if (r.y >= 0 && r.y < m_height && r.x >= 0 && r.x < m_length) return {};  // the common case
+    if (contains(r)) return {};  // the common case
     return wrap_slow(r);
   }
   /// Shortest lattice-equivalent separation: y reduced first, then x (with the δ shift).
@@ -71,7 +71,9 @@ class Box {
   Vec2 from_fractional(Vec2 s) const;
 
   /// True when r lies in the primary cell.
-  bool contains(Vec2 r) const;
+  bool contains(Vec2 r) const {
+    return r.x >= 0 && r.x < m_length && r.y >= 0 && r.y < m_height;
+  }
 
   friend bool operator==(const Box& a, const Box& b) {
     return a.m_length == b.m_length && a.m_height == b.m_height && a.m_offset == b.m_offset;

@@ -611,7 +611,13 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
     peculiar[k] = u;
     largest = std::max(largest, norm2(u));
     r += dt * v;
-    v.x -= cell.wrap(r).y * jump;  // Lees–Edwards velocity jump
+    if (!cell.contains(r)) {
+      // Through a copy: passing r itself by reference would keep it in memory for every
+      // grain, and the mixed-width stores and loads stall (a third of this loop's time).
+      Vec2 wrapped = r;
+      v.x -= cell.wrap(wrapped).y * jump;  // Lees–Edwards velocity jump
+      r = wrapped;
+    }
     velocity[k] = v;
     position[k] = r;
     omega[k] = w;
