@@ -4,6 +4,7 @@ project(granshear VERSION 0.1.0 LANGUAGES C CXX)
 option(GS_BUILD_TESTS "Build the test suites" ON)
 option(GS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(GS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(GS_NATIVE "Compile the simulator engine for this machine's processor (-march=native)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

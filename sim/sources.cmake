@@ -4,6 +4,11 @@ add_library(gs_engine STATIC
 )
 target_include_directories(gs_engine PUBLIC sim)
 target_link_libraries(gs_engine PUBLIC gs_lib OpenMP::OpenMP_CXX)
+# The force loop gains 4-7 % from the host's vector units and fused multiply-adds
+# (docs/performance.md); the binary then runs only on processors like the one that built it.
+if(GS_NATIVE)
+  target_compile_options(gs_engine PRIVATE -march=native)
+endif()
 
 add_executable(gs_sim sim/main.cpp)
 target_link_libraries(gs_sim PRIVATE gs_engine)
