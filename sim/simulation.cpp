@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -288,12 +289,18 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
         Pair q;
         q.i = static_cast<std::uint32_t>(i);
         q.j = j;
+        int image_row;
+        const double gap = norm(m_box.minimum_image_in_cell(m_position[j] - ri, image_row)) -
+                           (m_radius[i] + m_radius[j]);
+        q.gap = static_cast<float>(gap);
+        if (q.gap > gap) q.gap = std::nextafter(q.gap, -1.0f);  // rounded down
         const std::uint64_t k = pair_key(q.i, q.j);
         const auto it = std::lower_bound(w.history.begin(), w.history.end(), k,
                                          [](const Rebuild::History& u, std::uint64_t v) { return u.key < v; });
         if (it != w.history.end() && it->key == k) {
           q.xi = it->xi;
           q.h = it->h;
+          if (q.h > 0) q.gap = -1.0f;  // touched at the last step: always evaluated
         }
         found.push_back(q);
       }
@@ -313,6 +320,21 @@ void Simulation::rebuild_end() {
 void Simulation::finish_pairs() {
   const std::size_t n = size();
   const std::size_t pairs = m_pairs.size();
+  // Blocks of pairs by the grain block of i; within a block, by gap (ties in list order), so
+  // that the pairs that may touch are a prefix of the block.
+  m_block_pair.assign(blocks() + 1, 0);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const Pair& q = m_pairs[p];
+    if (!(q.i < q.j) || q.j >= n || (p > 0 && q.i / grain_block < m_pairs[p - 1].i / grain_block))
+      throw std::logic_error("the neighbour list is not grouped by the block of i with i < j");
+    ++m_block_pair[q.i / grain_block + 1];
+  }
+  for (std::size_t b = 1; b < m_block_pair.size(); ++b) m_block_pair[b] += m_block_pair[b - 1];
+  for (std::size_t b = 0; b + 1 < m_block_pair.size(); ++b)
+    std::stable_sort(m_pairs.begin() + m_block_pair[b], m_pairs.begin() + m_block_pair[b + 1],
+                     [](const Pair& u, const Pair& v) { return u.gap < v.gap; });
+  m_block_checked.assign(m_block_pair.begin(), m_block_pair.end() - 1);
+  m_check_gap = 0.0;
   m_pair_constants.resize(pairs);
   const double kn = m_parameters.stiffness;
   for (std::size_t p = 0; p < pairs; ++p) {
@@ -324,22 +346,12 @@ void Simulation::finish_pairs() {
   }
   // Results are recomputed; the previous overlap is kept (it tells a new contact).
   m_pair_force.assign(pairs, PairForce{});
-  // The pairs of grain k as i are the range m_first_i[k] .. m_first_i[k + 1] (the list is
-  // sorted by i). A pair whose j lies in a later grain block than i is added to j after the
-  // pair loop, from the per-grain list m_cross_offset / m_cross_pairs (in pair order).
-  m_first_i.assign(n + 1, 0);
+  // A pair whose j lies in a later grain block than i is added to j after the pair loop,
+  // from the per-grain list m_cross_offset / m_cross_slots (in pair order).
   m_cross_offset.assign(n + 1, 0);
-  for (std::size_t p = 0; p < pairs; ++p) {
-    const Pair& q = m_pairs[p];
-    if (!(q.i < q.j) || (p > 0 && q.i < m_pairs[p - 1].i))
-      throw std::logic_error("the neighbour list is not sorted by i with i < j");
-    ++m_first_i[q.i + 1];
+  for (const Pair& q : m_pairs)
     if (q.i / grain_block != q.j / grain_block) ++m_cross_offset[q.j + 1];
-  }
-  for (std::size_t k = 1; k <= n; ++k) {
-    m_first_i[k] += m_first_i[k - 1];
-    m_cross_offset[k] += m_cross_offset[k - 1];
-  }
+  for (std::size_t k = 1; k <= n; ++k) m_cross_offset[k] += m_cross_offset[k - 1];
   const std::size_t crossing = m_cross_offset[n];
   m_cross_slots.resize(crossing);
   m_partial.resize(2 * blocks());  // pair and kinetic stress of each block
@@ -362,6 +374,7 @@ void Simulation::finish_pairs() {
   m_peculiar.assign(n, Vec2{});
   m_reference_height = m_box.height();
   m_strain_since_rebuild = 0.0;
+  m_peculiar_max = 0.0;
   ++m_rebuilds;
 }
 
@@ -414,7 +427,11 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
     const std::size_t spare = n + block;  // receives what belongs to a later block
     for (std::size_t k = first; k < last; ++k) sum[k] = {};
-    const std::size_t begin = m_first_i[first], end = m_first_i[last];
+    // Only the pairs that may touch (commit_drift); the gap bound only grows between rebuilds.
+    const std::size_t begin = m_block_pair[block];
+    std::size_t end = m_block_checked[block];
+    while (end < m_block_pair[block + 1] && m_pairs[end].gap <= m_check_gap) ++end;
+    m_block_checked[block] = static_cast<std::uint32_t>(end);
     // Pass 1, without branches: which pairs touch now or touched at the last step. About half
     // of the listed pairs do, at random, so a branch here would mispredict often.
     struct Active { std::uint32_t p; int row; double dx, dy, dist2; };  // no initialisers
@@ -631,17 +648,29 @@ bool Simulation::commit_drift(const Box& box, double height_rate, double max_mov
   m_height_rate = height_rate;
   m_strain_since_rebuild += std::abs(m_scales.shear_rate * m_scales.dt);
   // Over the steps since the rebuild, the separation of two grains changes by the difference
-  // of their displacements apart from the mean flow (each at most U) and by the mean flow
-  // itself, the shear γ and the dilation s = H/H_ref − 1 acting on the separation. A pair
-  // that was not listed (|r| ≥ r_i + r_j + skin) is still apart while
-  //   skin ≥ 2U (1 + γ) + (γ (1 + s) + s) (d_max + skin).
+  // of their displacements apart from the mean flow (each at most U now, at most U_max since
+  // the rebuild) and by the mean flow itself, the shear γ and the dilation s = H/H_ref − 1
+  // acting on the separation. A pair that was not listed (|r| ≥ r_i + r_j + skin) is still
+  // apart while
+  //   skin ≥ 2U + 2 U_max γ + (γ (1 + s) + s) (d_max + skin).
   // Across the Lees–Edwards boundary the same holds: the image row moves with the mean flow.
   // Measured in the laboratory frame instead, the mean flow γ̇H/2 at the top and bottom of a
   // tall cell forced a rebuild every few tens of steps.
   const double gamma = m_strain_since_rebuild;
   const double dilation = std::abs(box.height() / m_reference_height - 1.0);
-  const double affine = (gamma * (1.0 + dilation) + dilation) * m_reach;
-  return 2.0 * std::sqrt(max_move2) * (1.0 + gamma) + affine >= m_parameters.skin;
+  const double affine = gamma * (1.0 + dilation) + dilation;
+  // U enters twice: as the displacements' difference now, and through the shear of the
+  // separation, which saw the largest U since the rebuild.
+  const double peculiar = std::sqrt(max_move2);
+  m_peculiar_max = std::max(m_peculiar_max, peculiar);
+  const double moved = 2.0 * peculiar + 2.0 * m_peculiar_max * gamma;
+  const double skin = m_parameters.skin, diameter = m_reach - skin;
+  if (moved + affine * m_reach >= skin || !(affine < 0.5)) return true;
+  // A listed pair whose gap at the rebuild was g is still apart while
+  // g (1 − a) ≥ a d_max + moved, with a the affine part above: only pairs below that gap need
+  // the distance check of the pair loop.
+  m_check_gap = std::max(m_check_gap, (affine * diameter + moved) / (1.0 - affine));
+  return false;
 }
 
 void Simulation::finish_step() {
@@ -923,6 +952,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
     }
     out.put(pair_i); out.put(pair_j); out.put(pair_xi); out.put(pair_h);
     out.put(m_peculiar); out.put(m_reference_height); out.put(m_strain_since_rebuild);
+    out.put(m_peculiar_max);
     out.put(std::vector<double>(m_stress, m_stress + 4));
     out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
     out.put(extra);
@@ -968,8 +998,8 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   std::vector<double> pair_xi, pair_h;
   in.get(pair_i); in.get(pair_j); in.get(pair_xi); in.get(pair_h);
   std::vector<Vec2> reference;
-  double reference_height, strain_since;
-  in.get(reference); in.get(reference_height); in.get(strain_since);
+  double reference_height, strain_since, peculiar_max;
+  in.get(reference); in.get(reference_height); in.get(strain_since); in.get(peculiar_max);
   std::vector<double> stress, contact_stress;
   in.get(stress);
   in.get(contact_stress);
@@ -986,7 +1016,8 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
     throw InputError(path + ": corrupt checkpoint");
   s.m_pairs.resize(pair_i.size());
   for (std::size_t e = 0; e < pair_i.size(); ++e) {
-    if (pair_i[e] >= pair_j[e] || pair_j[e] >= s.size() || (e > 0 && pair_i[e] < pair_i[e - 1]))
+    if (pair_i[e] >= pair_j[e] || pair_j[e] >= s.size() ||
+        (e > 0 && pair_i[e] / grain_block < pair_i[e - 1] / grain_block))
       throw InputError(path + ": corrupt checkpoint (neighbour list)");
     s.m_pairs[e].i = pair_i[e];
     s.m_pairs[e].j = pair_j[e];
@@ -1000,6 +1031,10 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.m_peculiar = std::move(reference);
   s.m_reference_height = reference_height;
   s.m_strain_since_rebuild = strain_since;
+  s.m_peculiar_max = peculiar_max;
+  // The gaps of the rebuild are not kept: every pair is checked until the next rebuild (which
+  // pairs are checked does not change the results, only which ones are skipped as apart).
+  s.m_check_gap = std::numeric_limits<double>::infinity();
   if (stress.size() != 4 || contact_stress.size() != 4) throw InputError(path + ": corrupt checkpoint");
   std::copy(stress.begin(), stress.end(), s.m_stress);
   std::copy(contact_stress.begin(), contact_stress.end(), s.m_contact_stress);

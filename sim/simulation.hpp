@@ -141,12 +141,13 @@ class Simulation {
   std::vector<std::int64_t> m_id;
   std::vector<std::uint32_t> m_original;
 
-  // Verlet list: pairs i < j, sorted by i, with their tangential spring; 32 bytes, what the
-  // first pass of the pair loop streams through.
+  // Verlet list: pairs i < j, grouped by the grain block of i and, within a block, sorted by
+  // their gap at the rebuild; with their tangential spring. 32 bytes, what the first pass of
+  // the pair loop streams through.
   struct Pair {
     std::uint32_t i = 0, j = 0;
     std::uint32_t slot = 0;   ///< where its force goes for j: a cross slot, or a spare one
-    std::uint32_t unused = 0;
+    float gap = 0.0f;         ///< gap at the rebuild, rounded down; −1 if it touched just before
     double xi = 0.0;          ///< accumulated tangential displacement (the spring)
     double h = 0.0;           ///< overlap at the last evaluation (> 0: in contact)
   };
@@ -167,10 +168,13 @@ class Simulation {
   /// Refreshes m_view[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
   std::vector<std::array<double, 4>> m_partial;  ///< fixed-block stress sums
-  // Pairs of each grain: as i, the range m_first_i[k] .. m_first_i[k + 1]; as j, if i lies in
-  // an earlier block, through cross slots: the pair loop writes the force there, and the
-  // grain loop adds the slots listed (CSR) in m_cross_offset / m_cross_slots.
-  std::vector<std::uint32_t> m_first_i, m_cross_offset, m_cross_slots;
+  // The pairs of block b are m_block_pair[b] .. m_block_pair[b + 1]; those with a gap up to
+  // m_check_gap, m_block_pair[b] .. m_block_checked[b], may touch now (commit_drift). A pair
+  // whose j lies in a later block gives its force to j through a cross slot: the pair loop
+  // writes the force there, and the grain loop adds the slots listed (CSR) in m_cross_offset
+  // / m_cross_slots.
+  std::vector<std::uint32_t> m_block_pair, m_block_checked, m_cross_offset, m_cross_slots;
+  double m_check_gap = 0.0;
   /// First cross slot of each block's pairs (they are numbered in pair order); the slots
   /// after the last are the blocks' spare ones.
   std::vector<std::uint32_t> m_block_slot;
@@ -198,6 +202,7 @@ class Simulation {
   std::vector<Vec2> m_peculiar;        ///< displacement apart from the mean flow since the rebuild
   double m_reference_height = 1.0;     ///< H at the last rebuild
   double m_strain_since_rebuild = 0.0;  ///< shear strain since the last rebuild
+  double m_peculiar_max = 0.0;          ///< largest |peculiar displacement| since the rebuild
   double m_reach = 1.0;                ///< d_max + skin
   std::size_t m_rebuilds = 0;
 

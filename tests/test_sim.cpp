@@ -162,12 +162,21 @@ TEST(Simulation, VerletListKeepsEveryContactWhileShearing) {
     const std::set<std::pair<std::uint32_t, std::uint32_t>> in_list(listed.begin(), listed.end());
     const auto position = s.positions();
     const auto radius = s.radii();
+    // ... and among the contacts of the last force evaluation: the pair loop skips listed
+    // pairs whose gap at the rebuild proves them apart, and must never skip a touching one.
+    const Frame f = s.frame();
+    std::set<std::pair<std::uint32_t, std::uint32_t>> evaluated;
+    for (std::size_t c = 0; c < f.contacts.size(); ++c) evaluated.insert({f.contacts.i[c], f.contacts.j[c]});
+    std::size_t touching = 0;
     for (std::uint32_t i = 0; i < s.size(); ++i)
       for (std::uint32_t j = i + 1; j < s.size(); ++j) {
         if (norm(s.box().minimum_image(position[j] - position[i])) < radius[i] + radius[j]) {
           ASSERT_TRUE(in_list.count({i, j})) << i << " " << j << " at step " << k;
+          ASSERT_TRUE(evaluated.count({i, j})) << i << " " << j << " not evaluated at step " << k;
+          ++touching;
         }
       }
+    EXPECT_EQ(touching, evaluated.size()) << "at step " << k;
   }
   EXPECT_GT(s.rebuild_count(), 2u);
 }
