@@ -13,7 +13,10 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <thread>
+#include <climits>
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <atomic>
 #include <exception>
 
@@ -683,31 +686,45 @@ void Simulation::step() { advance(1); }
 
 namespace {
 
-/// A spinning barrier for the threads of one parallel region. On this kind of machine an
-/// OpenMP barrier costs about 1.4 µs and a fork and join 3 µs, against 0.5 µs for this, and a
-/// step at N = 1000 lasts about 20 µs on two threads. After a while it yields, so that more
-/// threads than cores do not starve one another.
+/// A barrier for the threads of one parallel region: it spins first, then sleeps. On this kind
+/// of machine an OpenMP barrier costs about 1.4 µs and a fork and join 3 µs, against 0.5 µs for
+/// a spinning counter, and a step at N = 1000 lasts about 20 µs on two threads. A waiter that
+/// only spun (or yielded) while its partner waits for a core, as when two multi-threaded runs
+/// share the machine, can lose a whole time slice per barrier; after the spin it sleeps on the
+/// counter (a Linux futex) until the last thread wakes it.
 class SpinBarrier {
  public:
   explicit SpinBarrier(int threads) : m_threads(threads) {}
   void wait() {
     if (m_threads == 1) return;
-    const unsigned generation = m_generation.load(std::memory_order_relaxed);
-    if (m_arrived.fetch_add(1, std::memory_order_acq_rel) == m_threads - 1) {
+    const unsigned generation = m_generation.load(std::memory_order_seq_cst);
+    if (m_arrived.fetch_add(1, std::memory_order_seq_cst) == m_threads - 1) {
       m_arrived.store(0, std::memory_order_relaxed);
-      m_generation.store(generation + 1, std::memory_order_release);
+      m_generation.store(generation + 1, std::memory_order_seq_cst);
+      // Sequentially consistent with the sleeper's count-then-check: one of the two sees the
+      // other, so no sleeper is left behind.
+      if (m_sleepers.load(std::memory_order_seq_cst) > 0)
+        syscall(SYS_futex, reinterpret_cast<unsigned*>(&m_generation), FUTEX_WAKE_PRIVATE, INT_MAX,
+                nullptr, nullptr, 0);
       return;
     }
-    for (unsigned spins = 0; m_generation.load(std::memory_order_acquire) == generation; ++spins) {
-      if (spins < (1u << 17)) __builtin_ia32_pause();
-      else std::this_thread::yield();
+    for (unsigned spins = 0; spins < (1u << 12); ++spins) {
+      if (m_generation.load(std::memory_order_acquire) != generation) return;
+      __builtin_ia32_pause();
     }
+    m_sleepers.fetch_add(1, std::memory_order_seq_cst);
+    while (m_generation.load(std::memory_order_seq_cst) == generation)
+      syscall(SYS_futex, reinterpret_cast<unsigned*>(&m_generation), FUTEX_WAIT_PRIVATE, generation,
+              nullptr, nullptr, 0);  // returns at once if the generation has already moved on
+    m_sleepers.fetch_sub(1, std::memory_order_relaxed);
   }
 
  private:
+  static_assert(sizeof(std::atomic<unsigned>) == sizeof(unsigned));
   const int m_threads;
   alignas(64) std::atomic<int> m_arrived{0};
   alignas(64) std::atomic<unsigned> m_generation{0};
+  alignas(64) std::atomic<int> m_sleepers{0};
 };
 
 }  // namespace
