@@ -252,7 +252,9 @@ TEST(Correlation, GrainPairEstimatorSeesSmoothFieldsAndIgnoresNoise) {
   const auto r = a.radii(), fa = a.values(), fb = b.values();
   ASSERT_EQ(fa.front(), 1.0);
   for (std::size_t k = 1; k < r.size(); ++k) {
-    if (r[k] > 1.0 && r[k] < 2.0) EXPECT_GT(fa[k], 0.9) << r[k];  // cos(2π 2/40) = 0.95
+    if (r[k] > 1.0 && r[k] < 2.0) {
+      EXPECT_GT(fa[k], 0.9) << r[k];  // cos(2π 2/40) = 0.95
+    }
     EXPECT_LT(std::abs(fb[k]), 0.1) << r[k];  // independent values: no correlation beyond noise
   }
   EXPECT_THROW(a.add(f, std::vector<double>(3, 0.7)), InputError);
