@@ -789,8 +789,16 @@ void Simulation::advance(std::int64_t steps) {
         const std::size_t chunks = m_rebuild.chunks;
         rebuild_search(chunks * t / threads, chunks * (t + 1) / threads);
         barrier.wait();
-        if (t == 0) rebuild_end();
+        if (t == 0) {
+          try {
+            rebuild_end();
+          } catch (...) {  // nothing may leave the parallel region but through `failure`
+            failure = std::current_exception();
+            failed.store(true, std::memory_order_relaxed);
+          }
+        }
         barrier.wait();
+        if (failed.load(std::memory_order_relaxed)) break;
       }
       bool mine = false;
       clock = omp_get_wtime();
