@@ -200,9 +200,7 @@ constexpr std::size_t search_chunk = 256;
 void Simulation::rebuild_begin() {
   Rebuild& w = m_rebuild;
   const std::size_t n = size();
-  const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
-  w.reach = 2.0 * max_radius + m_parameters.skin;
-  const double reach = w.reach;
+  const double reach = m_reach;  // the radii do not change
   const double length = m_box.length(), height = m_box.height();
   if (!(3.0 * reach <= length) || !(3.0 * reach <= height))
     throw Divergence(m_step, "the cell (" + show(length) + " x " + show(height) +
@@ -251,7 +249,7 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
   const Rebuild& w = m_rebuild;
   const std::size_t n = size();
   const int nx = w.nx, ny = w.ny;
-  const double reach = w.reach, wx = w.wx;
+  const double reach = m_reach, wx = w.wx;
   const auto& cell_start = w.cell_start;
   const auto& cell_of = w.cell_of;
   // Candidates j > i from the three rows around i; across the top (bottom) boundary the row of
@@ -260,7 +258,8 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
   for (std::size_t c0 = first_chunk; c0 < last_chunk; ++c0) {
     std::vector<Pair>& found = m_rebuild.found[c0];
     found.clear();
-    std::vector<std::uint32_t> mine;
+    struct Candidate { std::uint32_t j; double dist2; };
+    std::vector<Candidate> mine;
     for (std::size_t i = c0 * chunk; i < std::min(n, (c0 + 1) * chunk); ++i) {
       const Vec2 ri = m_position[i];
       const int cy = static_cast<int>(cell_of[i]) / nx;
@@ -281,20 +280,22 @@ void Simulation::rebuild_search(std::size_t first_chunk, std::size_t last_chunk)
             const double cutoff = m_radius[i] + m_radius[j] + m_parameters.skin;
             int image_row;
             const Vec2 d = m_box.minimum_image_in_cell(m_position[j] - ri, image_row);
-            if (norm2(d) < cutoff * cutoff) mine.push_back(j);
+            const double dist2 = norm2(d);
+            if (dist2 < cutoff * cutoff) mine.push_back({j, dist2});
           }
         }
       }
-      std::sort(mine.begin(), mine.end());
-      mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-      for (std::uint32_t j : mine) {
+      // A cell can be visited twice in a narrow cell; its grains then appear twice.
+      std::sort(mine.begin(), mine.end(), [](const Candidate& u, const Candidate& v) { return u.j < v.j; });
+      mine.erase(std::unique(mine.begin(), mine.end(),
+                             [](const Candidate& u, const Candidate& v) { return u.j == v.j; }),
+                 mine.end());
+      for (const Candidate& c : mine) {
         // The spring and overlap of the pair, if it was listed before.
         Pair q;
         q.i = static_cast<std::uint32_t>(i);
-        q.j = j;
-        int image_row;
-        const double gap = norm(m_box.minimum_image_in_cell(m_position[j] - ri, image_row)) -
-                           (m_radius[i] + m_radius[j]);
+        q.j = c.j;
+        const double gap = std::sqrt(c.dist2) - (m_radius[i] + m_radius[c.j]);
         q.gap = static_cast<float>(gap);
         if (q.gap > gap) q.gap = std::nextafter(q.gap, -1.0f);  // rounded down
         const std::uint64_t k = pair_key(q.i, q.j);
@@ -359,7 +360,7 @@ void Simulation::finish_pairs() {
   m_cross_slots.resize(crossing);
   m_partial.resize(2 * blocks());  // pair and kinetic stress of each block
   m_sum.resize(n + blocks());      // one spare sum per block
-  m_cross.assign(crossing + blocks(), Cross{});
+  m_cross.assign(crossing + blocks(), Sum{});
   m_block_slot.assign(blocks() + 1, 0);
   std::vector<std::uint32_t> fill(m_cross_offset.begin(), m_cross_offset.end() - 1);
   std::uint32_t slot = 0;
@@ -424,7 +425,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   Pair* pair = m_pairs.data();
   PairForce* out = m_pair_force.data();
   Sum* sum = m_sum.data();
-  Cross* cross = m_cross.data();
+  Sum* cross = m_cross.data();
   const PairConstants* constants = m_pair_constants.data();
   for (std::size_t block = block_begin; block < block_end; ++block) {
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
@@ -453,7 +454,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       count += (dist2 < reach * reach) | (q.h > 0);
     }
     // The block's cross slots hold last step's forces: a pair no longer touching adds 0.
-    std::fill(cross + m_block_slot[block], cross + m_block_slot[block + 1], Cross{});
+    std::fill(cross + m_block_slot[block], cross + m_block_slot[block + 1], Sum{});
     // Pass 2: the contact law on those pairs, in pair order, each force added at once to i and,
     // within the block, to j. Stress summed in registers and stored once per block.
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
@@ -512,7 +513,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
   const double half_dt = 0.5 * m_scales.dt;
   const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
   const std::size_t n = size(), blocks = this->blocks();
-  const Cross* cross = m_cross.data();
+  const Sum* cross = m_cross.data();
   const Sum* sum = m_sum.data();
   for (std::size_t block = block_begin; block < block_end; ++block) {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
@@ -521,7 +522,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
       Vec2 f = sum[k].force;
       double ft = sum[k].ft;
       for (std::uint32_t e = m_cross_offset[k]; e < m_cross_offset[k + 1]; ++e) {
-        const Cross& c = cross[m_cross_slots[e]];
+        const Sum& c = cross[m_cross_slots[e]];
         f += c.force;
         ft += c.ft;
       }
@@ -692,9 +693,9 @@ namespace {
 /// only spun (or yielded) while its partner waits for a core, as when two multi-threaded runs
 /// share the machine, can lose a whole time slice per barrier; after the spin it sleeps on the
 /// counter (a Linux futex) until the last thread wakes it.
-class SpinBarrier {
+class StepBarrier {
  public:
-  explicit SpinBarrier(int threads) : m_threads(threads) {}
+  explicit StepBarrier(int threads) : m_threads(threads) {}
   void wait() {
     if (m_threads == 1) return;
     const unsigned generation = m_generation.load(std::memory_order_seq_cst);
@@ -733,7 +734,7 @@ void Simulation::advance(std::int64_t steps) {
   if (steps <= 0) return;
   const std::size_t blocks = this->blocks();
   const int threads = static_cast<int>(std::min<std::size_t>(omp_get_max_threads(), blocks));
-  SpinBarrier barrier(threads);
+  StepBarrier barrier(threads);
   std::vector<double> largest(static_cast<std::size_t>(threads) * 8, 0.0);  // a cache line each
   std::vector<char> diverged(static_cast<std::size_t>(threads) * 64, 0);
   std::exception_ptr failure;

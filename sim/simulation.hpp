@@ -100,7 +100,8 @@ class Simulation {
   void rebuild_end();
   /// Key of a pair by the grains' original indices (stable across the spatial sort).
   std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) const;
-  /// Derives pair constants, result arrays and per-grain lists from m_pair_i/j/xi.
+  /// Orders the list (blocks, gaps) and derives the pair constants, the output forces and the
+  /// block and cross-slot bookkeeping from the pairs' i, j, spring and overlap.
   void finish_pairs();
   /// Number of fixed grain blocks of the force loop.
   std::size_t blocks() const;
@@ -178,11 +179,11 @@ class Simulation {
   /// First cross slot of each block's pairs (they are numbered in pair order); the slots
   /// after the last are the blocks' spare ones.
   std::vector<std::uint32_t> m_block_slot;
-  struct Cross { Vec2 force; double ft; };
-  std::vector<Cross> m_cross;
-  /// Force and Σ f_t summed on each grain within its block (one spare slot per block at the
-  /// end, for the contributions that go to another block).
+  /// A force and its Σ f_t: of a pair in a cross slot, or summed on a grain within its block.
   struct Sum { Vec2 force; double ft; };
+  std::vector<Sum> m_cross;
+  /// Per grain, the sum within its block (one spare sum per block at the end, for the
+  /// contributions that go to another block).
   std::vector<Sum> m_sum;
   /// Work of a rebuild between its parts.
   struct Rebuild {
@@ -190,7 +191,7 @@ class Simulation {
     std::vector<History> history;  ///< springs of the old list, sorted by key
     std::vector<std::uint32_t> cell_start, cell_of;
     int nx = 0, ny = 0;
-    double wx = 0.0, reach = 0.0;
+    double wx = 0.0;
     std::size_t chunks = 0;
     std::vector<std::vector<Pair>> found;  ///< the new pairs of each chunk
   };
