@@ -30,6 +30,13 @@ constexpr double pi = std::numbers::pi;
 /// Grains per block of the force loop. Blocks are fixed (not per thread), so every sum is
 /// taken in the same order on any number of threads.
 constexpr std::size_t grain_block = 128;
+// What one thread writes on every step must not share a cache line with what another thread
+// writes or reads: on this kind of machine a line moving between the cores costs more than a
+// pair's force. The blocks' spare sums (Sum, 24 bytes) lie four apart, their check marks
+// (32-bit) sixteen apart, so that no two blocks share a line (nor the first spare the last grain's
+// sum).
+constexpr std::size_t spare_stride = 4;
+constexpr std::size_t line_stride = 16;
 
 }  // namespace
 
@@ -337,7 +344,8 @@ void Simulation::finish_pairs() {
   for (std::size_t b = 0; b + 1 < m_block_pair.size(); ++b)
     std::stable_sort(m_pairs.begin() + m_block_pair[b], m_pairs.begin() + m_block_pair[b + 1],
                      [](const Pair& u, const Pair& v) { return u.gap < v.gap; });
-  m_block_checked.assign(m_block_pair.begin(), m_block_pair.end() - 1);
+  m_block_checked.assign(blocks() * line_stride, 0);
+  for (std::size_t b = 0; b < blocks(); ++b) m_block_checked[b * line_stride] = m_block_pair[b];
   m_check_gap = 0.0;
   m_pair_constants.resize(pairs);
   const double kn = m_parameters.stiffness;
@@ -358,9 +366,9 @@ void Simulation::finish_pairs() {
   for (std::size_t k = 1; k <= n; ++k) m_cross_offset[k] += m_cross_offset[k - 1];
   const std::size_t crossing = m_cross_offset[n];
   m_cross_slots.resize(crossing);
-  m_partial.resize(2 * blocks());  // pair and kinetic stress of each block
-  m_sum.resize(n + blocks());      // one spare sum per block
-  m_cross.assign(crossing + blocks(), Sum{});
+  m_partial.resize(2 * blocks());                // pair and kinetic stress of each block
+  m_sum.resize(n + (blocks() + 1) * spare_stride);  // one spare sum per block
+  m_cross.assign(crossing + (blocks() + 1) * spare_stride, Sum{});
   m_block_slot.assign(blocks() + 1, 0);
   std::vector<std::uint32_t> fill(m_cross_offset.begin(), m_cross_offset.end() - 1);
   std::uint32_t slot = 0;
@@ -371,10 +379,34 @@ void Simulation::finish_pairs() {
       q.slot = slot++;
       ++m_block_slot[q.i / grain_block + 1];
     } else {
-      q.slot = static_cast<std::uint32_t>(crossing + q.i / grain_block);
+      q.slot = static_cast<std::uint32_t>(crossing + (q.i / grain_block + 1) * spare_stride);
     }
   }
   for (std::size_t b = 1; b < m_block_slot.size(); ++b) m_block_slot[b] += m_block_slot[b - 1];
+  // Per block, the grains of later blocks its pairs read, and the cross slots its grains
+  // receive, both ascending (a thread takes a suffix of the first, a prefix of the second).
+  {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> far, inbound;  // (block, grain or slot)
+    for (const Pair& q : m_pairs)
+      if (q.i / grain_block != q.j / grain_block) {
+        far.emplace_back(q.i / grain_block, q.j);
+        inbound.emplace_back(q.j / grain_block, q.slot);
+      }
+    const auto to_csr = [&](std::vector<std::pair<std::uint32_t, std::uint32_t>>& list,
+                            std::vector<std::uint32_t>& offset, std::vector<std::uint32_t>& value) {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      offset.assign(blocks() + 1, 0);
+      value.resize(list.size());
+      for (std::size_t e = 0; e < list.size(); ++e) {
+        ++offset[list[e].first + 1];
+        value[e] = list[e].second;
+      }
+      for (std::size_t b = 1; b < offset.size(); ++b) offset[b] += offset[b - 1];
+    };
+    to_csr(far, m_far_offset, m_block_far);
+    to_csr(inbound, m_inbound_offset, m_block_inbound);
+  }
   m_peculiar.assign(n, Vec2{});
   m_reference_height = m_box.height();
   m_strain_since_rebuild = 0.0;
@@ -414,6 +446,34 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Simulation::brute_force_pai
 
 std::size_t Simulation::blocks() const { return (size() + grain_block - 1) / grain_block; }
 
+// On two threads at N = 1000 a thread's share of a step took 1.5 times what half of a
+// single-thread step takes: the lines another core wrote (the views of the grains across a
+// share boundary, the forces left in cross slots) arrived one miss at a time, each costing
+// a transfer between the cores. Asked for all at once, at the start of the phase, their
+// transfers overlap each other and the work on the share's own grains.
+namespace {
+/// Loads one byte of a line and discards it. A real load, not a prefetch hint: a burst of
+/// prefetches for lines another core holds was dropped here (no gain), loads are not.
+inline void touch(const void* line) {
+  const unsigned char byte = *static_cast<const volatile unsigned char*>(line);
+  asm volatile("" : : "r"(byte));
+}
+}  // namespace
+
+void Simulation::prefetch_far_views(std::size_t begin, std::size_t end) const {
+  const std::uint32_t limit = static_cast<std::uint32_t>(end * grain_block);
+  for (std::size_t b = begin; b < end; ++b)
+    for (std::uint32_t e = m_far_offset[b + 1]; e > m_far_offset[b] && m_block_far[e - 1] >= limit; --e)
+      touch(&m_view[m_block_far[e - 1]]);
+}
+
+void Simulation::prefetch_inbound(std::size_t begin, std::size_t end) const {
+  const std::uint32_t limit = m_block_slot[begin];
+  for (std::size_t b = begin; b < end; ++b)
+    for (std::uint32_t e = m_inbound_offset[b]; e < m_inbound_offset[b + 1] && m_block_inbound[e] < limit; ++e)
+      touch(&m_cross[m_block_inbound[e]]);
+}
+
 void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged) {
   const double shear_velocity = m_scales.shear_rate * m_box.height();  // of the image above
   const double dilation_rate = m_height_rate / m_box.height();
@@ -427,15 +487,16 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   Sum* sum = m_sum.data();
   Sum* cross = m_cross.data();
   const PairConstants* constants = m_pair_constants.data();
+  prefetch_far_views(block_begin, block_end);
   for (std::size_t block = block_begin; block < block_end; ++block) {
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
-    const std::size_t spare = n + block;  // receives what belongs to a later block
+    const std::size_t spare = n + (block + 1) * spare_stride;  // receives what belongs to a later block
     for (std::size_t k = first; k < last; ++k) sum[k] = {};
     // Only the pairs that may touch (commit_drift); the gap bound only grows between rebuilds.
     const std::size_t begin = m_block_pair[block];
-    std::size_t end = m_block_checked[block];
+    std::size_t end = m_block_checked[block * line_stride];
     while (end < m_block_pair[block + 1] && m_pairs[end].gap <= m_check_gap) ++end;
-    m_block_checked[block] = static_cast<std::uint32_t>(end);
+    m_block_checked[block * line_stride] = static_cast<std::uint32_t>(end);
     // Pass 1, without branches: which pairs touch now or touched at the last step. About half
     // of the listed pairs do, at random, so a branch here would mispredict often.
     struct Active { std::uint32_t p; int row; double dx, dy, dist2; };  // no initialisers
@@ -505,7 +566,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       s0 += force.x * dr.x; s1 += force.x * dr.y;
       s2 += force.y * dr.x; s3 += force.y * dr.y;
     }
-    m_partial[block] = {s0, s1, s2, s3};
+    m_partial[block].sum = {s0, s1, s2, s3};
   }
 }
 
@@ -515,6 +576,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
   const std::size_t n = size(), blocks = this->blocks();
   const Sum* cross = m_cross.data();
   const Sum* sum = m_sum.data();
+  prefetch_inbound(block_begin, block_end);
   for (std::size_t block = block_begin; block < block_end; ++block) {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
@@ -539,7 +601,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
       s0 += m * dv.x * dv.x; s1 += m * dv.x * dv.y;
       s2 += m * dv.y * dv.x; s3 += m * dv.y * dv.y;
     }
-    m_partial[blocks + block] = {s0, s1, s2, s3};
+    m_partial[blocks + block].sum = {s0, s1, s2, s3};
   }
 }
 
@@ -563,8 +625,8 @@ void Simulation::sum_stress(double* total, double* contact) const {
   for (int c = 0; c < 4; ++c) total[c] = contact[c] = 0.0;
   for (std::size_t b = 0; b < m_partial.size(); ++b)
     for (int c = 0; c < 4; ++c) {
-      total[c] += m_partial[b][c];
-      if (b < blocks) contact[c] += m_partial[b][c];
+      total[c] += m_partial[b].sum[c];
+      if (b < blocks) contact[c] += m_partial[b].sum[c];
     }
   for (int c = 0; c < 4; ++c) {
     total[c] /= m_box.area();

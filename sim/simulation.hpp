@@ -168,7 +168,9 @@ class Simulation {
   std::vector<GrainView> m_view;
   /// Refreshes m_view[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
-  std::vector<std::array<double, 4>> m_partial;  ///< fixed-block stress sums
+  /// A fixed block's stress sum, on a cache line of its own (written by its thread).
+  struct alignas(64) Partial { std::array<double, 4> sum; };
+  std::vector<Partial> m_partial;
   // The pairs of block b are m_block_pair[b] .. m_block_pair[b + 1]; those with a gap up to
   // m_check_gap, m_block_pair[b] .. m_block_checked[b], may touch now (commit_drift). A pair
   // whose j lies in a later block gives its force to j through a cross slot: the pair loop
@@ -179,6 +181,15 @@ class Simulation {
   /// First cross slot of each block's pairs (they are numbered in pair order); the slots
   /// after the last are the blocks' spare ones.
   std::vector<std::uint32_t> m_block_slot;
+  // What a block's pairs read from, and its grains receive from, other blocks (CSR by block,
+  // ascending): the grains j in later blocks (m_block_far) and the cross slots of the pairs
+  // from earlier blocks (m_block_inbound). Only for prefetching: a thread fetches the lines
+  // that another thread wrote in this step before it needs them.
+  std::vector<std::uint32_t> m_far_offset, m_block_far, m_inbound_offset, m_block_inbound;
+  /// Prefetches the views of the grains beyond block `end` that blocks [begin, end) pair with.
+  void prefetch_far_views(std::size_t begin, std::size_t end) const;
+  /// Prefetches the cross slots written by blocks before `begin` for blocks [begin, end).
+  void prefetch_inbound(std::size_t begin, std::size_t end) const;
   /// A force and its Σ f_t: of a pair in a cross slot, or summed on a grain within its block.
   struct Sum { Vec2 force; double ft; };
   std::vector<Sum> m_cross;
