@@ -32,11 +32,9 @@ constexpr double pi = std::numbers::pi;
 constexpr std::size_t grain_block = 128;
 // What one thread writes on every step must not share a cache line with what another thread
 // writes or reads: on this kind of machine a line moving between the cores costs more than a
-// pair's force. The blocks' spare sums (Sum, 24 bytes) lie four apart, their check marks
-// (32-bit) sixteen apart, so that no two blocks share a line (nor the first spare the last grain's
-// sum).
+// pair's force. The blocks' spare sums (Sum, 24 bytes) lie four apart, so that no two blocks
+// share a line (nor the first spare the last grain's sum).
 constexpr std::size_t spare_stride = 4;
-constexpr std::size_t line_stride = 16;
 
 }  // namespace
 
@@ -344,9 +342,10 @@ void Simulation::finish_pairs() {
   for (std::size_t b = 0; b + 1 < m_block_pair.size(); ++b)
     std::stable_sort(m_pairs.begin() + m_block_pair[b], m_pairs.begin() + m_block_pair[b + 1],
                      [](const Pair& u, const Pair& v) { return u.gap < v.gap; });
-  m_block_checked.assign(blocks() * line_stride, 0);
-  for (std::size_t b = 0; b < blocks(); ++b) m_block_checked[b * line_stride] = m_block_pair[b];
-  m_check_gap = 0.0;
+  // The clock starts again; a pair is due for a distance check once the clock reaches its gap.
+  m_clock = 0.0;
+  m_due.resize(pairs);
+  for (std::size_t p = 0; p < pairs; ++p) m_due[p] = m_pairs[p].gap;
   m_pair_constants.resize(pairs);
   const double kn = m_parameters.stiffness;
   for (std::size_t p = 0; p < pairs; ++p) {
@@ -487,23 +486,33 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   Sum* sum = m_sum.data();
   Sum* cross = m_cross.data();
   const PairConstants* constants = m_pair_constants.data();
+  double* due = m_due.data();
+  const double clock = m_clock;
+  const double reach_bound2 = m_reach * m_reach, inverse_two_reach = 0.5 / m_reach;
   prefetch_far_views(block_begin, block_end);
   for (std::size_t block = block_begin; block < block_end; ++block) {
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
     const std::size_t spare = n + (block + 1) * spare_stride;  // receives what belongs to a later block
     for (std::size_t k = first; k < last; ++k) sum[k] = {};
-    // Only the pairs that may touch (commit_drift); the gap bound only grows between rebuilds.
-    const std::size_t begin = m_block_pair[block];
-    std::size_t end = m_block_checked[block * line_stride];
-    while (end < m_block_pair[block + 1] && m_pairs[end].gap <= m_check_gap) ++end;
-    m_block_checked[block * line_stride] = static_cast<std::uint32_t>(end);
-    // Pass 1, without branches: which pairs touch now or touched at the last step. About half
-    // of the listed pairs do, at random, so a branch here would mispredict often.
+    // Pass 0: the pairs due for a distance check (commit_drift), compacted without branches.
+    const std::size_t begin = m_block_pair[block], end = m_block_pair[block + 1];
+    static thread_local std::vector<std::uint32_t> check;
+    if (check.size() < end - begin) check.resize(end - begin);
+    std::size_t checks = 0;
+    for (std::size_t p = begin; p < end; ++p) {
+      check[checks] = static_cast<std::uint32_t>(p);
+      checks += due[p] <= clock;
+    }
+    // Pass 1, without branches: which of them touch now or touched at the last step (those
+    // are always due). About half do, at random, so a branch here would mispredict often.
+    // A pair found apart is due again once the clock has advanced by a lower bound of its
+    // gap: g = |r| − ρ ≥ (min(|r|², R²) − ρ²) / 2R for ρ ≤ R (no square root).
     struct Active { std::uint32_t p; int row; double dx, dy, dist2; };  // no initialisers
     static thread_local std::vector<Active> active;
-    if (active.size() < end - begin) active.resize(end - begin);
+    if (active.size() < checks) active.resize(checks);
     std::size_t count = 0;
-    for (std::size_t p = begin; p < end; ++p) {
+    for (std::size_t e = 0; e < checks; ++e) {
+      const std::uint32_t p = check[e];
       Pair& q = pair[p];
       const GrainView& a = view[q.i];
       const GrainView& b = view[q.j];
@@ -511,8 +520,9 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       const Vec2 dr = box.minimum_image_in_cell(b.position - a.position, row);
       const double reach = a.radius + b.radius;
       const double dist2 = norm2(dr);
-      active[count] = {static_cast<std::uint32_t>(p), row, dr.x, dr.y, dist2};
+      active[count] = {p, row, dr.x, dr.y, dist2};
       count += (dist2 < reach * reach) | (q.h > 0);
+      due[p] = clock + (std::min(dist2, reach_bound2) - reach * reach) * inverse_two_reach;
     }
     // The block's cross slots hold last step's forces: a pair no longer touching adds 0.
     std::fill(cross + m_block_slot[block], cross + m_block_slot[block + 1], Sum{});
@@ -660,7 +670,7 @@ Box Simulation::next_box(double stress_yy, std::int64_t step, double& height_rat
   return box;
 }
 
-double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
+Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
   const double dt = m_scales.dt, half_dt = 0.5 * dt, rate = m_scales.shear_rate;
   const double old_height = m_box.height(), new_height = box.height();
   const double scale = new_height / old_height;
@@ -677,7 +687,7 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
   const double* __restrict inverse_inertia = m_inverse_inertia.data();
   const double* __restrict radius = m_radius.data();
   const Box cell = box;
-  double largest = 0.0;
+  Moves largest{0.0, 0.0};
   for (std::size_t k = first; k < last; ++k) {
     const double kick = half_dt * inverse_mass[k];
     const Vec2 f = force[k];
@@ -690,9 +700,11 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
     v.x += rate * ((r.y - y_old) + shift);
     // The displacement apart from the mean flow (shear and dilation), which sets how far pair
     // separations can have moved since the last rebuild (commit_drift).
-    const Vec2 u = peculiar[k] + dt * Vec2{v.x - rate * (r.y - 0.5 * new_height), v.y};
+    const Vec2 du = dt * Vec2{v.x - rate * (r.y - 0.5 * new_height), v.y};
+    const Vec2 u = peculiar[k] + du;
     peculiar[k] = u;
-    largest = std::max(largest, norm2(u));
+    largest.since_rebuild2 = std::max(largest.since_rebuild2, norm2(u));
+    largest.step2 = std::max(largest.step2, norm2(du));
     r += dt * v;
     if (!cell.contains(r)) {
       // Through a copy: passing r itself by reference would keep it in memory for every
@@ -709,7 +721,17 @@ double Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
   return largest;
 }
 
-bool Simulation::commit_drift(const Box& box, double height_rate, double max_move2) {
+bool Simulation::commit_drift(const Box& box, double height_rate, const Moves& moves) {
+  // The clock of the pair checks (pair_forces): a bound on how much closer any two grains
+  // within R = d_max + skin of each other came in this step. Their separation r changed by
+  // the difference of their displacements apart from the mean flow (each at most u), and by
+  // the mean flow acting on r: the shear γ̇ dt s r_y and the dilation (s − 1) r_y, with
+  // s = H'/H. So |Δr| ≤ 2u + (|γ̇| dt s + |s − 1|) R, and a pair apart by more than the
+  // clock's advance since its last check is still apart (a pair farther than R must first
+  // come within R). Images across the Lees–Edwards boundary follow the same law.
+  const double s = box.height() / m_box.height();
+  m_clock += 2.0 * std::sqrt(moves.step2) +
+             (std::abs(m_scales.shear_rate) * m_scales.dt * s + std::abs(s - 1.0)) * m_reach;
   m_box = box;
   m_height_rate = height_rate;
   m_strain_since_rebuild += std::abs(m_scales.shear_rate * m_scales.dt);
@@ -727,16 +749,11 @@ bool Simulation::commit_drift(const Box& box, double height_rate, double max_mov
   const double affine = gamma * (1.0 + dilation) + dilation;
   // U enters twice: as the displacements' difference now, and through the shear of the
   // separation, which saw the largest U since the rebuild.
-  const double peculiar = std::sqrt(max_move2);
+  const double peculiar = std::sqrt(moves.since_rebuild2);
   m_peculiar_max = std::max(m_peculiar_max, peculiar);
   const double moved = 2.0 * peculiar + 2.0 * m_peculiar_max * gamma;
-  const double skin = m_parameters.skin, diameter = m_reach - skin;
-  if (moved + affine * m_reach >= skin || !(affine < 0.5)) return true;
-  // A listed pair whose gap at the rebuild was g is still apart while
-  // g (1 − a) ≥ a d_max + moved, with a the affine part above: only pairs below that gap need
-  // the distance check of the pair loop.
-  m_check_gap = std::max(m_check_gap, (affine * diameter + moved) / (1.0 - affine));
-  return false;
+  const double skin = m_parameters.skin;
+  return moved + affine * m_reach >= skin || !(affine < 0.5);
 }
 
 void Simulation::finish_step() {
@@ -797,7 +814,7 @@ void Simulation::advance(std::int64_t steps) {
   const std::size_t blocks = this->blocks();
   const int threads = static_cast<int>(std::min<std::size_t>(omp_get_max_threads(), blocks));
   StepBarrier barrier(threads);
-  std::vector<double> largest(static_cast<std::size_t>(threads) * 8, 0.0);  // a cache line each
+  std::vector<Moves> largest(static_cast<std::size_t>(threads) * 4);  // a cache line each
   std::vector<char> diverged(static_cast<std::size_t>(threads) * 64, 0);
   std::exception_ptr failure;
   std::atomic<bool> failed{false};
@@ -831,14 +848,17 @@ void Simulation::advance(std::int64_t steps) {
         break;
       }
       double clock = omp_get_wtime();
-      largest[8 * t] = drift(first, last, box);
+      largest[4 * t] = drift(first, last, box);
       busy[8 * t] += omp_get_wtime() - clock;
       barrier.wait();
       if (t == 0) {
-        double max_move2 = 0.0;
-        for (int u = 0; u < threads; ++u) max_move2 = std::max(max_move2, largest[8 * u]);
+        Moves moves{0.0, 0.0};
+        for (int u = 0; u < threads; ++u) {
+          moves.since_rebuild2 = std::max(moves.since_rebuild2, largest[4 * u].since_rebuild2);
+          moves.step2 = std::max(moves.step2, largest[4 * u].step2);
+        }
         try {
-          rebuild = commit_drift(box, height_rate, max_move2);
+          rebuild = commit_drift(box, height_rate, moves);
           if (rebuild) rebuild_begin();
         } catch (...) {
           failure = std::current_exception();
@@ -1120,9 +1140,9 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   s.m_reference_height = reference_height;
   s.m_strain_since_rebuild = strain_since;
   s.m_peculiar_max = peculiar_max;
-  // The gaps of the rebuild are not kept: every pair is checked until the next rebuild (which
-  // pairs are checked does not change the results, only which ones are skipped as apart).
-  s.m_check_gap = std::numeric_limits<double>::infinity();
+  // The pairs' check thresholds are not kept: every pair is due at the first step (which pairs
+  // are checked does not change the results, only which ones are skipped as apart).
+  std::fill(s.m_due.begin(), s.m_due.end(), -std::numeric_limits<double>::infinity());
   if (stress.size() != 4 || contact_stress.size() != 4) throw InputError(path + ": corrupt checkpoint");
   std::copy(stress.begin(), stress.end(), s.m_stress);
   std::copy(contact_stress.begin(), contact_stress.end(), s.m_contact_stress);

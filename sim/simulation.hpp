@@ -119,11 +119,15 @@ class Simulation {
   void compute_forces(bool kick);
   /// The cell after the pressure control of one step.
   Box next_box(double stress_yy, std::int64_t step, double& height_rate) const;
+  /// Largest squared displacements apart from the mean flow, since the last rebuild and in
+  /// this step.
+  struct Moves { double since_rebuild2, step2; };
   /// Opening half kick, affine dilation, drift and Lees–Edwards wrap of grains [first, last)
-  /// into `box`; returns their largest squared displacement since the last rebuild.
-  double drift(std::size_t first, std::size_t last, const Box& box);
-  /// Adopts the new cell; returns whether the Verlet list must be rebuilt.
-  bool commit_drift(const Box& box, double height_rate, double max_move2);
+  /// into `box`; returns their largest displacements.
+  Moves drift(std::size_t first, std::size_t last, const Box& box);
+  /// Adopts the new cell and advances the clock of the pair checks; returns whether the
+  /// Verlet list must be rebuilt.
+  bool commit_drift(const Box& box, double height_rate, const Moves& moves);
   void finish_step();
 
   SimParameters m_parameters;
@@ -171,13 +175,15 @@ class Simulation {
   /// A fixed block's stress sum, on a cache line of its own (written by its thread).
   struct alignas(64) Partial { std::array<double, 4> sum; };
   std::vector<Partial> m_partial;
-  // The pairs of block b are m_block_pair[b] .. m_block_pair[b + 1]; those with a gap up to
-  // m_check_gap, m_block_pair[b] .. m_block_checked[b], may touch now (commit_drift). A pair
-  // whose j lies in a later block gives its force to j through a cross slot: the pair loop
-  // writes the force there, and the grain loop adds the slots listed (CSR) in m_cross_offset
-  // / m_cross_slots.
-  std::vector<std::uint32_t> m_block_pair, m_block_checked, m_cross_offset, m_cross_slots;
-  double m_check_gap = 0.0;
+  // The pairs of block b are m_block_pair[b] .. m_block_pair[b + 1]. A pair whose j lies in a
+  // later block gives its force to j through a cross slot: the pair loop writes the force
+  // there, and the grain loop adds the slots listed (CSR) in m_cross_offset / m_cross_slots.
+  std::vector<std::uint32_t> m_block_pair, m_cross_offset, m_cross_slots;
+  /// The clock of the pair checks: a bound on how much closer any two grains can have come
+  /// since the last rebuild, summed step by step (commit_drift). A pair p needs its distance
+  /// checked only once m_clock ≥ m_due[p]; until then it is known to be apart.
+  double m_clock = 0.0;
+  std::vector<double> m_due;
   /// First cross slot of each block's pairs (they are numbered in pair order); the slots
   /// after the last are the blocks' spare ones.
   std::vector<std::uint32_t> m_block_slot;

@@ -163,7 +163,8 @@ TEST(Simulation, VerletListKeepsEveryContactWhileShearing) {
     const auto position = s.positions();
     const auto radius = s.radii();
     // ... and among the contacts of the last force evaluation: the pair loop skips listed
-    // pairs whose gap at the rebuild proves them apart, and must never skip a touching one.
+    // pairs whose last measured gap the clock of possible approach has not yet used up, and
+    // must never skip a touching one (the clock's displacement term at 0.1x fails here).
     const Frame f = s.frame();
     std::set<std::pair<std::uint32_t, std::uint32_t>> evaluated;
     for (std::size_t c = 0; c < f.contacts.size(); ++c) evaluated.insert({f.contacts.i[c], f.contacts.j[c]});
