@@ -329,8 +329,8 @@ void Simulation::rebuild_end() {
 void Simulation::finish_pairs() {
   const std::size_t n = size();
   const std::size_t pairs = m_pairs.size();
-  // Blocks of pairs by the grain block of i; within a block, by gap (ties in list order), so
-  // that the pairs that may touch are a prefix of the block.
+  // Blocks of pairs by the grain block of i; within a block in list order (by i, then j: the
+  // grains a block's pass reads stay close in memory).
   m_block_pair.assign(blocks() + 1, 0);
   for (std::size_t p = 0; p < pairs; ++p) {
     const Pair& q = m_pairs[p];
@@ -339,9 +339,6 @@ void Simulation::finish_pairs() {
     ++m_block_pair[q.i / grain_block + 1];
   }
   for (std::size_t b = 1; b < m_block_pair.size(); ++b) m_block_pair[b] += m_block_pair[b - 1];
-  for (std::size_t b = 0; b + 1 < m_block_pair.size(); ++b)
-    std::stable_sort(m_pairs.begin() + m_block_pair[b], m_pairs.begin() + m_block_pair[b + 1],
-                     [](const Pair& u, const Pair& v) { return u.gap < v.gap; });
   // The clock starts again; a pair is due for a distance check once the clock reaches its gap.
   m_clock = 0.0;
   m_due.resize(pairs);

@@ -146,13 +146,13 @@ class Simulation {
   std::vector<std::int64_t> m_id;
   std::vector<std::uint32_t> m_original;
 
-  // Verlet list: pairs i < j, grouped by the grain block of i and, within a block, sorted by
-  // their gap at the rebuild; with their tangential spring. 32 bytes, what the first pass of
-  // the pair loop streams through.
+  // Verlet list: pairs i < j, by i then j (so grouped by the grain block of i), with their
+  // tangential spring. 32 bytes, what the first pass of the pair loop streams through.
   struct Pair {
     std::uint32_t i = 0, j = 0;
     std::uint32_t slot = 0;   ///< where its force goes for j: a cross slot, or a spare one
-    float gap = 0.0f;         ///< gap at the rebuild, rounded down; −1 if it touched just before
+    float gap = 0.0f;         ///< gap at the rebuild, rounded down (its first check threshold);
+                              ///< −1 if it touched just before
     double xi = 0.0;          ///< accumulated tangential displacement (the spring)
     double h = 0.0;           ///< overlap at the last evaluation (> 0: in contact)
   };
