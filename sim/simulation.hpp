@@ -133,12 +133,7 @@ class Simulation {
   SimParameters m_parameters;
   ContactScales m_scales{};
   ContactLaw m_law{};
-  Box m_box{1.0, 1.0};
   bool m_pressure_control = true;
-  std::int64_t m_step = 0;
-  double m_time = 0.0;
-  double m_strain = 0.0;
-  double m_height_rate = 0.0;  ///< dH/dt of the last step
 
   // Per-grain arrays in internal (spatially sorted) order; m_original maps back.
   std::vector<Vec2> m_position, m_velocity, m_force;
@@ -179,10 +174,8 @@ class Simulation {
   // later block gives its force to j through a cross slot: the pair loop writes the force
   // there, and the grain loop adds the slots listed (CSR) in m_cross_offset / m_cross_slots.
   std::vector<std::uint32_t> m_block_pair, m_cross_offset, m_cross_slots;
-  /// The clock of the pair checks: a bound on how much closer any two grains can have come
-  /// since the last rebuild, summed step by step (commit_drift). A pair p needs its distance
-  /// checked only once m_clock ≥ m_due[p]; until then it is known to be apart.
-  double m_clock = 0.0;
+  /// A pair p needs its distance checked only once m_clock ≥ m_due[p]; until then it is
+  /// known to be apart.
   std::vector<double> m_due;
   /// First cross slot of each block's pairs (they are numbered in pair order); the slots
   /// after the last are the blocks' spare ones.
@@ -219,11 +212,22 @@ class Simulation {
   // Rebuild bookkeeping.
   std::vector<Vec2> m_peculiar;        ///< displacement apart from the mean flow since the rebuild
   double m_reference_height = 1.0;     ///< H at the last rebuild
-  double m_strain_since_rebuild = 0.0;  ///< shear strain since the last rebuild
-  double m_peculiar_max = 0.0;          ///< largest |peculiar displacement| since the rebuild
   double m_reach = 1.0;                ///< d_max + skin
   std::size_t m_rebuilds = 0;
 
+  // Written on every step (by one thread), read by all: on cache lines of their own, apart
+  // from the array handles every phase reads, which would otherwise be fetched again from the
+  // writer's core after each step.
+  alignas(64) Box m_box{1.0, 1.0};
+  std::int64_t m_step = 0;
+  double m_time = 0.0;
+  double m_strain = 0.0;
+  double m_height_rate = 0.0;  ///< dH/dt of the last step
+  /// The clock of the pair checks: a bound on how much closer any two grains can have come
+  /// since the last rebuild, summed step by step (commit_drift).
+  double m_clock = 0.0;
+  double m_strain_since_rebuild = 0.0;  ///< shear strain since the last rebuild
+  double m_peculiar_max = 0.0;          ///< largest |peculiar displacement| since the rebuild
   double m_stress[4] = {0, 0, 0, 0};
   double m_contact_stress[4] = {0, 0, 0, 0};
 };
