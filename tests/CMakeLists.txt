@@ -36,6 +36,9 @@ if(benchmark_FOUND)
 endif()
 add_executable(restitution_scan bench/restitution_scan.cpp)
 target_link_libraries(restitution_scan PRIVATE gs_engine)
+find_package(Threads REQUIRED)
+add_executable(core_latency bench/core_latency.cpp)
+target_link_libraries(core_latency PRIVATE gs_warnings Threads::Threads)
 
 add_test(NAME validate.pressure_control COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_pressure.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)

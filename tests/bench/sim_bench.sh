@@ -27,6 +27,8 @@ mps() {  # throughput of a summary file, in millions
 }
 best() { printf '%s\n' "$@" | sort -g | tail -1; }
 ratio() { /usr/bin/python3 -c "print('%.2f' % ($1 / $2))"; }
+# What the 2-thread figures pay for every barrier and every line shared between the threads.
+[ -x "$build/tests/core_latency" ] && "$build/tests/core_latency"
 printf '%-7s %-4s %-8s %-14s %s\n' N eta threads "Mparticle-steps/s" note
 for n in "${sizes[@]}"; do
   prep=$work/prep$n.h5
