@@ -729,6 +729,8 @@ bool Simulation::commit_drift(const Box& box, double height_rate, const Moves& m
   const double s = box.height() / m_box.height();
   m_clock += 2.0 * std::sqrt(moves.step2) +
              (std::abs(m_scales.shear_rate) * m_scales.dt * s + std::abs(s - 1.0)) * m_reach;
+  // Should a velocity ever be non-finite, every pair is checked (and the pair loop reports).
+  if (std::isnan(m_clock)) m_clock = std::numeric_limits<double>::infinity();
   m_box = box;
   m_height_rate = height_rate;
   m_strain_since_rebuild += std::abs(m_scales.shear_rate * m_scales.dt);
