@@ -830,6 +830,8 @@ void Simulation::advance(std::int64_t steps) {
   for (int u = 0; u <= threads; ++u) bound[u] = m_share.size() == bound.size() ? m_share[u] : blocks * u / threads;
   std::vector<double> busy(static_cast<std::size_t>(threads) * 8, 0.0);
   constexpr std::int64_t balance_every = 64;
+  // Busy times only steer the shares of several threads (a clock read costs about 35 ns here).
+  const auto now = [threads] { return threads > 1 ? omp_get_wtime() : 0.0; };
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -846,9 +848,9 @@ void Simulation::advance(std::int64_t steps) {
         if (t == 0) failure = std::current_exception();
         break;
       }
-      double clock = omp_get_wtime();
+      double clock = now();
       largest[4 * t] = drift(first, last, box);
-      busy[8 * t] += omp_get_wtime() - clock;
+      busy[8 * t] += now() - clock;
       barrier.wait();
       if (t == 0) {
         Moves moves{0.0, 0.0};
@@ -883,14 +885,14 @@ void Simulation::advance(std::int64_t steps) {
         if (failed.load(std::memory_order_relaxed)) break;
       }
       bool mine = false;
-      clock = omp_get_wtime();
+      clock = now();
       pair_forces(own_begin, own_end, mine);
       diverged[64 * t] = mine;
-      busy[8 * t] += omp_get_wtime() - clock;
+      busy[8 * t] += now() - clock;
       barrier.wait();
-      clock = omp_get_wtime();
+      clock = now();
       grain_totals(own_begin, own_end, true);
-      busy[8 * t] += omp_get_wtime() - clock;
+      busy[8 * t] += now() - clock;
       barrier.wait();
       bool any = false;
       for (int u = 0; u < threads; ++u) any = any || diverged[64 * u];
