@@ -456,14 +456,14 @@ inline void touch(const void* line) {
 }
 }  // namespace
 
-void Simulation::prefetch_far_views(std::size_t begin, std::size_t end) const {
+void Simulation::fetch_far_views(std::size_t begin, std::size_t end) const {
   const std::uint32_t limit = static_cast<std::uint32_t>(end * grain_block);
   for (std::size_t b = begin; b < end; ++b)
     for (std::uint32_t e = m_far_offset[b + 1]; e > m_far_offset[b] && m_block_far[e - 1] >= limit; --e)
       touch(&m_view[m_block_far[e - 1]]);
 }
 
-void Simulation::prefetch_inbound(std::size_t begin, std::size_t end) const {
+void Simulation::fetch_inbound(std::size_t begin, std::size_t end) const {
   const std::uint32_t limit = m_block_slot[begin];
   for (std::size_t b = begin; b < end; ++b)
     for (std::uint32_t e = m_inbound_offset[b]; e < m_inbound_offset[b + 1] && m_block_inbound[e] < limit; ++e)
@@ -486,7 +486,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   double* due = m_due.data();
   const double clock = m_clock;
   const double reach_bound2 = m_reach * m_reach, inverse_two_reach = 0.5 / m_reach;
-  prefetch_far_views(block_begin, block_end);
+  fetch_far_views(block_begin, block_end);
   for (std::size_t block = block_begin; block < block_end; ++block) {
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
     const std::size_t spare = n + (block + 1) * spare_stride;  // receives what belongs to a later block
@@ -583,7 +583,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
   const std::size_t n = size(), blocks = this->blocks();
   const Sum* cross = m_cross.data();
   const Sum* sum = m_sum.data();
-  prefetch_inbound(block_begin, block_end);
+  fetch_inbound(block_begin, block_end);
   for (std::size_t block = block_begin; block < block_end; ++block) {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
     const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);

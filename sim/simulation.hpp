@@ -182,13 +182,14 @@ class Simulation {
   std::vector<std::uint32_t> m_block_slot;
   // What a block's pairs read from, and its grains receive from, other blocks (CSR by block,
   // ascending): the grains j in later blocks (m_block_far) and the cross slots of the pairs
-  // from earlier blocks (m_block_inbound). Only for prefetching: a thread fetches the lines
+  // from earlier blocks (m_block_inbound). Only for fetching ahead: a thread loads the lines
   // that another thread wrote in this step before it needs them.
   std::vector<std::uint32_t> m_far_offset, m_block_far, m_inbound_offset, m_block_inbound;
-  /// Prefetches the views of the grains beyond block `end` that blocks [begin, end) pair with.
-  void prefetch_far_views(std::size_t begin, std::size_t end) const;
-  /// Prefetches the cross slots written by blocks before `begin` for blocks [begin, end).
-  void prefetch_inbound(std::size_t begin, std::size_t end) const;
+  /// Loads (a byte of each) the views of the grains beyond block `end` that blocks
+  /// [begin, end) pair with.
+  void fetch_far_views(std::size_t begin, std::size_t end) const;
+  /// Loads the cross slots written by blocks before `begin` for blocks [begin, end).
+  void fetch_inbound(std::size_t begin, std::size_t end) const;
   /// A force and its Σ f_t: of a pair in a cross slot, or summed on a grain within its block.
   struct Sum { Vec2 force; double ft; };
   std::vector<Sum> m_cross;
