@@ -25,6 +25,9 @@ struct ContactLaw {
   double normal_stiffness;      ///< k_n
   double tangential_stiffness;  ///< k_t
   double friction;              ///< μ
+  /// μ / k_t, kept here: inside the contact branch the compiler may not hoist the division
+  /// out of the pair loop (it could trap where the branch is never taken).
+  double friction_over_stiffness;
 
   struct Result {
     double normal_force;      ///< f_n, positive = repulsive
@@ -55,17 +58,18 @@ struct ContactLaw {
     return rate > 0 ? std::max(0.0, 0.5 - gap / rate) : 0.0;
   }
 
-  /// h > 0 the overlap, dh/dt its rate, slip the tangential relative displacement at the
-  /// contact point over the step (added to ξ, which is then limited in place), dt the step.
-  Result evaluate(const PairConstants& pair, double h, double dh_dt, double slip, double dt,
-                  bool touching_before, double& xi) const {
+  /// h > 0 the overlap and root_h its square root (the caller takes many at once), dh/dt its
+  /// rate, slip the tangential relative displacement at the contact point over the step (added
+  /// to ξ, which is then limited in place), dt the step.
+  Result evaluate(const PairConstants& pair, double h, double root_h, double dh_dt, double slip,
+                  double dt, bool touching_before, double& xi) const {
     const double elastic = normal_stiffness * h;
     const double weight = dashpot_weight(h, dh_dt, dt, touching_before);
     Result r;
-    r.normal_force = elastic + weight * pair.damping * dh_dt - pair.cohesion * std::sqrt(h);
+    r.normal_force = elastic + weight * pair.damping * dh_dt - pair.cohesion * root_h;
     // Branch-free limit (sticking and sliding contacts mix at random in a dense flow):
     // |ξ| ≤ μ k_n h / k_t.
-    const double cap = (friction / tangential_stiffness) * elastic;
+    const double cap = friction_over_stiffness * elastic;
     xi = std::min(std::max(xi + slip, -cap), cap);
     r.tangential_force = -tangential_stiffness * xi;
     return r;

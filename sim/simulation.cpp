@@ -85,8 +85,9 @@ void Simulation::initialise_derived() {
                      show(m_scales.dt) + " above the stability bound 2/omega_max = " +
                      show(m_scales.stability_limit) + " (dt/t_c < " +
                      show(m_scales.stability_limit / m_scales.collision_time) + ")");
-  m_law = {m_parameters.stiffness, m_parameters.stiffness * m_parameters.stiffness_ratio,
-           m_parameters.friction};
+  const double tangential = m_parameters.stiffness * m_parameters.stiffness_ratio;
+  m_law = {m_parameters.stiffness, tangential, m_parameters.friction,
+           m_parameters.friction / tangential};
   const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
   const double reach = 2.0 * max_radius + m_parameters.skin;
   m_reach = reach;
@@ -505,8 +506,16 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
     // A pair found apart is due again once the clock has advanced by a lower bound of its
     // gap: g = |r| − ρ ≥ (min(|r|², R²) − ρ²) / 2R for ρ ≤ R (no square root).
     struct Active { std::uint32_t p; int row; double dx, dy, dist2; };  // no initialisers
+    struct Metric { double dist2, reach; };
+    struct Roots { double dist, inverse, root_h; };
     static thread_local std::vector<Active> active;
-    if (active.size() < checks) active.resize(checks);
+    static thread_local std::vector<Metric> metric;
+    static thread_local std::vector<Roots> roots;
+    if (active.size() < checks) {
+      active.resize(checks);
+      metric.resize(checks);
+      roots.resize(checks);
+    }
     std::size_t count = 0;
     for (std::size_t e = 0; e < checks; ++e) {
       const std::uint32_t p = check[e];
@@ -518,8 +527,21 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       const double reach = a.radius + b.radius;
       const double dist2 = norm2(dr);
       active[count] = {p, row, dr.x, dr.y, dist2};
+      metric[count] = {dist2, reach};
       count += (dist2 < reach * reach) | (q.h > 0);
       due[p] = clock + (std::min(dist2, reach_bound2) - reach * reach) * inverse_two_reach;
+    }
+    // The square roots and the division of the contact law, for all of them at once: in
+    // vector registers they cost a quarter of what one pair at a time does, and the results
+    // are the same (both are correctly rounded).
+    {
+      const Metric* __restrict in = metric.data();
+      Roots* __restrict to = roots.data();
+#pragma omp simd
+      for (std::size_t e = 0; e < count; ++e) {
+        const double dist = std::sqrt(in[e].dist2);
+        to[e] = {dist, 1.0 / dist, std::sqrt(std::max(in[e].reach - dist, 0.0))};
+      }
     }
     // The block's cross slots hold last step's forces: a pair no longer touching adds 0.
     std::fill(cross + m_block_slot[block], cross + m_block_slot[block + 1], Sum{});
@@ -536,8 +558,8 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       // Relative velocity of j's image: the image row moves with −row (γ̇H, 0), and the affine
       // dilation of the cell adds (0, Ḣ/H dr_y).
       const Vec2 frame_velocity{-c.row * shear_velocity, dilation_rate * dr.y};
-      const double dist = std::sqrt(c.dist2);
-      const Vec2 n_ij = (1.0 / dist) * dr;
+      const double dist = roots[e].dist;
+      const Vec2 n_ij = roots[e].inverse * dr;
       // The stored velocities are at t + dt/2. The slip over the step uses them (midpoint
       // rule); the dashpot needs dh/dt at t + dt, predicted with the last forces, or its lag of
       // dt/2 would cost a first-order error in the restitution.
@@ -555,7 +577,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
         const Vec2 t = perp(n_ij);
         const double h = reach - dist;
         const double slip = dot(b.velocity - a.velocity + frame_velocity, t) - (a.spin + b.spin);
-        const auto f = law.evaluate(constants[c.p], h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
+        const auto f = law.evaluate(constants[c.p], h, roots[e].root_h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
         out[c.p] = {f.normal_force, ft};

@@ -9,6 +9,9 @@ target_link_libraries(gs_engine PUBLIC gs_lib OpenMP::OpenMP_CXX)
 if(GS_NATIVE)
   target_compile_options(gs_engine PRIVATE -march=native)
 endif()
+# Square roots that need not set errno (the engine never reads it) vectorise: the pair loop
+# takes those of a whole block at once (pair_forces).
+target_compile_options(gs_engine PRIVATE -fno-math-errno)
 
 add_executable(gs_sim sim/main.cpp)
 target_link_libraries(gs_sim PRIVATE gs_engine)
