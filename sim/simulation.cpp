@@ -476,7 +476,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   const double dilation_rate = m_height_rate / m_box.height();
   const double dt = m_scales.dt;
   const std::size_t n = size();
-  const Box& box = m_box;
+  const Box box = m_box;  // a copy: in registers, not reloaded after every store
   const ContactLaw law = m_law;
   const GrainView* view = m_view.data();
   Pair* pair = m_pairs.data();
