@@ -471,7 +471,8 @@ void Simulation::fetch_inbound(std::size_t begin, std::size_t end) const {
       touch(&m_cross[m_block_inbound[e]]);
 }
 
-void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged) {
+void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged,
+                             bool record) {
   const double shear_velocity = m_scales.shear_rate * m_box.height();  // of the image above
   const double dilation_rate = m_height_rate / m_box.height();
   const double dt = m_scales.dt;
@@ -480,7 +481,10 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   const ContactLaw law = m_law;
   const GrainView* view = m_view.data();
   Pair* pair = m_pairs.data();
+  // Contact forces for the output, only where a frame may follow: the other steps write them
+  // to one line of their own instead of streaming through the whole array.
   PairForce* out = m_pair_force.data();
+  PairForce sink[1];
   Sum* sum = m_sum.data();
   Sum* cross = m_cross.data();
   const PairConstants* constants = m_pair_constants.data();
@@ -571,7 +575,6 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
         // impulse of the part of this window the contact still filled
         // (ContactLaw::dashpot_weight). Not a contact for the output.
         q.xi = q.h = 0.0;
-        out[c.p] = {};
         force = (ContactLaw::opened_weight(dist - reach, dh_dt, dt) * constants[c.p].damping * dh_dt) * n_ij;
       } else {
         const Vec2 t = perp(n_ij);
@@ -580,10 +583,13 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
         const auto f = law.evaluate(constants[c.p], h, roots[e].root_h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
-        out[c.p] = {f.normal_force, ft};
+        (record ? out + c.p : sink)[0] = {f.normal_force, ft};
         q.h = h;
-        diverged |= !std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
-                    h > 0.5 * std::min(a.radius, b.radius);
+        if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
+            h > 0.5 * std::min(a.radius, b.radius)) {
+          diverged = true;
+          out[c.p] = {f.normal_force, ft};  // for check_divergence to name the pair
+        }
       }
       cross[q.slot] = {force, ft};  // the spare slot if j is in this block
       Sum& to_i = sum[q.i];
@@ -665,7 +671,7 @@ void Simulation::sum_stress(double* total, double* contact) const {
 
 void Simulation::compute_forces(bool kick) {
   bool diverged = false;
-  pair_forces(0, blocks(), diverged);
+  pair_forces(0, blocks(), diverged, true);
   grain_totals(0, blocks(), kick);
   if (diverged) check_divergence();
   sum_stress(m_stress, m_contact_stress);
@@ -908,7 +914,7 @@ void Simulation::advance(std::int64_t steps) {
       }
       bool mine = false;
       clock = now();
-      pair_forces(own_begin, own_end, mine);
+      pair_forces(own_begin, own_end, mine, s + 1 == steps);
       diverged[64 * t] = mine;
       busy[8 * t] += now() - clock;
       barrier.wait();

@@ -107,7 +107,9 @@ class Simulation {
   std::size_t blocks() const;
   /// Pair forces of the pairs whose i lies in blocks [block_begin, block_end), added to the
   /// block sums; sets `diverged` on a non-finite force or an overlap beyond half a radius.
-  void pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged);
+  /// `record`: also keep each contact's f_n and f_t for the output (m_pair_force), which only
+  /// the last step before a frame needs.
+  void pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged, bool record);
   /// Per-grain totals of those blocks, with `kick` the closing half kick of velocity Verlet
   /// (so that the kinetic stress uses the full-step velocities), and the kinetic stress.
   void grain_totals(std::size_t block_begin, std::size_t block_end, bool kick);
@@ -152,7 +154,8 @@ class Simulation {
     double h = 0.0;           ///< overlap at the last evaluation (> 0: in contact)
   };
   std::vector<Pair> m_pairs;
-  /// Normal and tangential force of each pair at the last evaluation (0 when apart).
+  /// Normal and tangential force of each contact at the last recorded evaluation (the last
+  /// step of every advance; meaningful for the pairs touching then, h > 0).
   struct PairForce { double fn = 0.0, ft = 0.0; };
   std::vector<PairForce> m_pair_force;
   std::vector<PairConstants> m_pair_constants;
