@@ -5,8 +5,8 @@
 # about 4e7 particle-steps from it at I = 0.1, eta = 0 and eta = 1, on 1 and 2 threads, and
 # LAMMPS (Debian's lmp, pair gran/hooke/history, fix deform xy erate remap v, fix nve/sphere)
 # runs the same grains, stiffness, damping, friction and time step on 1 process.
-# Every figure (gs-sim and LAMMPS) is the best of REPEAT runs (default 2), because these
-# machines are noisy; the gs-sim runs are taken in turn. The "2 processes" line runs two single-thread gs-sim at once: their
+# Every figure (gs-sim and LAMMPS) is the best of REPEAT rounds (default 2), because these
+# machines are noisy; each round runs every configuration once, LAMMPS included. The "2 processes" line runs two single-thread gs-sim at once: their
 # summed throughput over one alone is what two cores of this machine give to independent work,
 # the ceiling of any 2-thread speed-up here.
 set -euo pipefail
@@ -43,7 +43,16 @@ for n in "${sizes[@]}"; do
       --observe-every 100 --threads "$2" -q -o "$work/run$3.gs" --summary "$work/summary$3.json"
   }
   declare -A result=()
+  [ "$have_lammps" -eq 1 ] && /usr/bin/python3 "$root/tests/bench/lammps_scene.py" "$prep" "$work" "$steps"
+  lammps_runs=""
   for r in $(seq "$repeat"); do
+    # LAMMPS in the same round as gs-sim, so that a change of the machine's speed during the
+    # script touches both sides of the ratio alike.
+    if [ "$have_lammps" -eq 1 ]; then
+      lmp -in "$work/in.scene" -log "$work/lammps.log" -screen none >/dev/null
+      loop=$(awk '/^Loop time of/ {print $4}' "$work/lammps.log")
+      lammps_runs="$lammps_runs $(/usr/bin/python3 -c "print('%.2f' % ($n * $steps / $loop / 1e6))")"
+    fi
     for eta in 0 1; do
       for threads in 1 2; do
         run "$eta" "$threads" a
@@ -65,16 +74,8 @@ for n in "${sizes[@]}"; do
   one=$(best ${result[0.1]})
   summary="speed-up on 2 threads $(ratio "$(best ${result[0.2]})" "$one") (eta 0), $(ratio "$(best ${result[1.2]})" "$(best ${result[1.1]})") (eta 1); 2 processes $(ratio "$pair" "$one")"
   if [ "$have_lammps" -eq 1 ]; then
-    /usr/bin/python3 "$root/tests/bench/lammps_scene.py" "$prep" "$work" "$steps"
-    # Best of REPEAT runs too, like the gs-sim figures.
-    runs=""
-    for r in $(seq "$repeat"); do
-      lmp -in "$work/in.scene" -log "$work/lammps.log" -screen none >/dev/null
-      loop=$(awk '/^Loop time of/ {print $4}' "$work/lammps.log")
-      runs="$runs $(/usr/bin/python3 -c "print('%.2f' % ($n * $steps / $loop / 1e6))")"
-    done
-    lammps=$(best $runs)
-    printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 1 "$lammps" "LAMMPS gran/hooke/history, nve/sphere; best of:$runs"
+    lammps=$(best $lammps_runs)
+    printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 1 "$lammps" "LAMMPS gran/hooke/history, nve/sphere; best of:$lammps_runs"
     echo "$n lammps 1 $lammps" >>"$work/gs-sim.txt"
     summary="gs-sim/LAMMPS on 1 thread $(ratio "$one" "$lammps"); $summary"
   fi
