@@ -484,7 +484,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   // Contact forces for the output, only where a frame may follow: the other steps write them
   // to one line of their own instead of streaming through the whole array.
   PairForce* out = m_pair_force.data();
-  PairForce sink[1];
+  PairForce sink;
   Sum* sum = m_sum.data();
   Sum* cross = m_cross.data();
   const PairConstants* constants = m_pair_constants.data();
@@ -583,7 +583,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
         const auto f = law.evaluate(constants[c.p], h, roots[e].root_h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
-        (record ? out + c.p : sink)[0] = {f.normal_force, ft};
+        (record ? out[c.p] : sink) = {f.normal_force, ft};
         q.h = h;
         if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
             h > 0.5 * std::min(a.radius, b.radius)) {
