@@ -192,6 +192,13 @@ void Simulation::refresh_view(std::size_t k) {
                m_omega[k] * m_radius[k], m_radius[k]};
 }
 
+void Simulation::sync_from_views() {
+  for (std::size_t k = 0; k < m_view.size(); ++k) {
+    m_position[k] = m_view[k].position;
+    m_velocity[k] = m_view[k].velocity;
+  }
+}
+
 void Simulation::rebuild_pairs() {
   rebuild_begin();
   rebuild_search(0, m_rebuild.chunks);
@@ -627,11 +634,13 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
       const double torque = -m_radius[k] * ft;
       m_force[k] = f;
       m_torque[k] = torque;
+      // The velocity and position live in the view during a run (sync_from_views).
+      Vec2& velocity = m_view[k].velocity;
       if (kick) {
-        m_velocity[k] += (half_dt * m_inverse_mass[k]) * f;
+        velocity += (half_dt * m_inverse_mass[k]) * f;
         m_omega[k] += half_dt * m_inverse_inertia[k] * torque;
       }
-      const Vec2 dv{m_velocity[k].x - rate * (m_position[k].y - half_height), m_velocity[k].y};
+      const Vec2 dv{velocity.x - rate * (m_view[k].position.y - half_height), velocity.y};
       const double m = m_mass[k];
       s0 += m * dv.x * dv.x; s1 += m * dv.x * dv.y;
       s2 += m * dv.y * dv.x; s3 += m * dv.y * dv.y;
@@ -701,8 +710,6 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
   const double scale = new_height / old_height;
   const double jump = rate * new_height, shift = 0.5 * (old_height - new_height);
   // Raw, unaliased pointers: otherwise every store through one array reloads the others.
-  Vec2* __restrict velocity = m_velocity.data();
-  Vec2* __restrict position = m_position.data();
   double* __restrict omega = m_omega.data();
   GrainView* __restrict view = m_view.data();
   const Vec2* __restrict force = m_force.data();
@@ -716,9 +723,10 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
   for (std::size_t k = first; k < last; ++k) {
     const double kick = half_dt * inverse_mass[k];
     const Vec2 f = force[k];
-    Vec2 v = velocity[k] + kick * f;
+    // Position and velocity from the view, their home during a run (sync_from_views).
+    Vec2 v = view[k].velocity + kick * f;
     const double w = omega[k] + half_dt * inverse_inertia[k] * torque[k];
-    Vec2 r = position[k];
+    Vec2 r = view[k].position;
     // Grains follow the cell affinely in y, and the mean shear flow with them.
     const double y_old = r.y;
     r.y *= scale;
@@ -738,8 +746,6 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
       v.x -= cell.wrap(wrapped).y * jump;  // Lees–Edwards velocity jump
       r = wrapped;
     }
-    velocity[k] = v;
-    position[k] = r;
     omega[k] = w;
     view[k] = {r, v, v + kick * f, w * radius[k], radius[k]};
   }
@@ -888,7 +894,10 @@ void Simulation::advance(std::int64_t steps) {
         }
         try {
           rebuild = commit_drift(box, height_rate, moves);
-          if (rebuild) rebuild_begin();
+          if (rebuild) {
+            sync_from_views();
+            rebuild_begin();
+          }
         } catch (...) {
           failure = std::current_exception();
           failed.store(true, std::memory_order_relaxed);
@@ -948,6 +957,7 @@ void Simulation::advance(std::int64_t steps) {
       }
     }
   }  // omp parallel
+  sync_from_views();
   m_share = bound;
   if (failure) std::rethrow_exception(failure);
   for (int u = 0; u < threads; ++u)

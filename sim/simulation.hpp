@@ -170,6 +170,10 @@ class Simulation {
   std::vector<GrainView> m_view;
   /// Refreshes m_view[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
+  /// During a run (advance) the drift and the totals keep each grain's position and velocity
+  /// in its view only, one line instead of three; this copies them back to m_position and
+  /// m_velocity, for the rebuilds and at the end of a run.
+  void sync_from_views();
   /// A fixed block's stress sum, on a cache line of its own (written by its thread).
   struct alignas(64) Partial { std::array<double, 4> sum; };
   std::vector<Partial> m_partial;
