@@ -189,13 +189,14 @@ void Simulation::sort_spatially(const std::vector<std::uint32_t>& order) {
 void Simulation::refresh_view(std::size_t k) {
   m_view[k] = {m_position[k], m_velocity[k],
                m_velocity[k] + (0.5 * m_scales.dt * m_inverse_mass[k]) * m_force[k],
-               m_omega[k] * m_radius[k], m_radius[k]};
+               m_omega[k], m_radius[k]};
 }
 
 void Simulation::sync_from_views() {
   for (std::size_t k = 0; k < m_view.size(); ++k) {
     m_position[k] = m_view[k].position;
     m_velocity[k] = m_view[k].velocity;
+    m_omega[k] = m_view[k].omega;
   }
 }
 
@@ -586,7 +587,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       } else {
         const Vec2 t = perp(n_ij);
         const double h = reach - dist;
-        const double slip = dot(b.velocity - a.velocity + frame_velocity, t) - (a.spin + b.spin);
+        const double slip = dot(b.velocity - a.velocity + frame_velocity, t) - (a.omega * a.radius + b.omega * b.radius);
         const auto f = law.evaluate(constants[c.p], h, roots[e].root_h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
@@ -638,7 +639,7 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
       Vec2& velocity = m_view[k].velocity;
       if (kick) {
         velocity += (half_dt * m_inverse_mass[k]) * f;
-        m_omega[k] += half_dt * m_inverse_inertia[k] * torque;
+        m_view[k].omega += half_dt * m_inverse_inertia[k] * torque;
       }
       const Vec2 dv{velocity.x - rate * (m_view[k].position.y - half_height), velocity.y};
       const double m = m_mass[k];
@@ -710,7 +711,6 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
   const double scale = new_height / old_height;
   const double jump = rate * new_height, shift = 0.5 * (old_height - new_height);
   // Raw, unaliased pointers: otherwise every store through one array reloads the others.
-  double* __restrict omega = m_omega.data();
   GrainView* __restrict view = m_view.data();
   const Vec2* __restrict force = m_force.data();
   Vec2* __restrict peculiar = m_peculiar.data();
@@ -725,7 +725,7 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
     const Vec2 f = force[k];
     // Position and velocity from the view, their home during a run (sync_from_views).
     Vec2 v = view[k].velocity + kick * f;
-    const double w = omega[k] + half_dt * inverse_inertia[k] * torque[k];
+    const double w = view[k].omega + half_dt * inverse_inertia[k] * torque[k];
     Vec2 r = view[k].position;
     // Grains follow the cell affinely in y, and the mean shear flow with them.
     const double y_old = r.y;
@@ -746,8 +746,7 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
       v.x -= cell.wrap(wrapped).y * jump;  // Lees–Edwards velocity jump
       r = wrapped;
     }
-    omega[k] = w;
-    view[k] = {r, v, v + kick * f, w * radius[k], radius[k]};
+    view[k] = {r, v, v + kick * f, w, radius[k]};
   }
   return largest;
 }

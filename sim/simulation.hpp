@@ -159,20 +159,22 @@ class Simulation {
   struct PairForce { double fn = 0.0, ft = 0.0; };
   std::vector<PairForce> m_pair_force;
   std::vector<PairConstants> m_pair_constants;
-  // What the pair loop reads of a grain, in one cache line; written by the drift.
+  // What the pair loop reads of a grain, in one cache line; written by the drift. During a
+  // run (advance) it is also the home of the grain's position, velocity and ω, which the drift
+  // and the totals update here (sync_from_views copies them back).
   struct alignas(64) GrainView {
     Vec2 position{};
-    Vec2 velocity{};      ///< at t + dt/2 (velocity Verlet)
+    Vec2 velocity{};      ///< at t + dt/2 in the pair loop (velocity Verlet), t + dt after the totals
     Vec2 velocity_end{};  ///< predicted at t + dt with the last forces
-    double spin = 0.0;    ///< ω r
+    double omega = 0.0;   ///< ω (the pair loop takes ω r, the same product as before)
     double radius = 0.0;
   };
   std::vector<GrainView> m_view;
   /// Refreshes m_view[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
-  /// During a run (advance) the drift and the totals keep each grain's position and velocity
-  /// in its view only, one line instead of three; this copies them back to m_position and
-  /// m_velocity, for the rebuilds and at the end of a run.
+  /// During a run (advance) the drift and the totals keep each grain's position, velocity and
+  /// ω in its view only, one line instead of four; this copies them back to m_position,
+  /// m_velocity and m_omega, for the rebuilds and at the end of a run.
   void sync_from_views();
   /// A fixed block's stress sum, on a cache line of its own (written by its thread).
   struct alignas(64) Partial { std::array<double, 4> sum; };
