@@ -164,7 +164,7 @@ class Simulation {
   // and the totals update here (sync_from_views copies them back).
   struct alignas(64) GrainView {
     Vec2 position{};
-    Vec2 velocity{};      ///< at t + dt/2 in the pair loop (velocity Verlet), t + dt after the totals
+    Vec2 velocity{};      ///< at t + dt/2 in the pair loop (velocity Verlet), t + dt after totals
     Vec2 velocity_end{};  ///< predicted at t + dt with the last forces
     double omega = 0.0;   ///< ω (the pair loop takes ω r, the same product as before)
     double radius = 0.0;
