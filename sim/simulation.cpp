@@ -183,6 +183,7 @@ void Simulation::sort_spatially(const std::vector<std::uint32_t>& order) {
   permute(m_id);
   permute(m_original);
   m_view.resize(m_position.size());
+  m_inertia.resize(m_position.size());
   for (std::size_t k = 0; k < m_view.size(); ++k) refresh_view(k);
 }
 
@@ -190,6 +191,7 @@ void Simulation::refresh_view(std::size_t k) {
   m_view[k] = {m_position[k], m_velocity[k],
                m_velocity[k] + (0.5 * m_scales.dt * m_inverse_mass[k]) * m_force[k],
                m_omega[k], m_radius[k]};
+  m_inertia[k] = {m_inverse_mass[k], m_inverse_inertia[k], m_mass[k]};
 }
 
 void Simulation::sync_from_views() {
@@ -632,17 +634,18 @@ void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bo
         ft += c.ft;
       }
       // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
-      const double torque = -m_radius[k] * ft;
+      const double torque = -m_view[k].radius * ft;
       m_force[k] = f;
       m_torque[k] = torque;
       // The velocity and position live in the view during a run (sync_from_views).
       Vec2& velocity = m_view[k].velocity;
+      const Inertia& in = m_inertia[k];
       if (kick) {
-        velocity += (half_dt * m_inverse_mass[k]) * f;
-        m_view[k].omega += half_dt * m_inverse_inertia[k] * torque;
+        velocity += (half_dt * in.inverse_mass) * f;
+        m_view[k].omega += half_dt * in.inverse_inertia * torque;
       }
       const Vec2 dv{velocity.x - rate * (m_view[k].position.y - half_height), velocity.y};
-      const double m = m_mass[k];
+      const double m = in.mass;
       s0 += m * dv.x * dv.x; s1 += m * dv.x * dv.y;
       s2 += m * dv.y * dv.x; s3 += m * dv.y * dv.y;
     }
@@ -715,17 +718,15 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
   const Vec2* __restrict force = m_force.data();
   Vec2* __restrict peculiar = m_peculiar.data();
   const double* __restrict torque = m_torque.data();
-  const double* __restrict inverse_mass = m_inverse_mass.data();
-  const double* __restrict inverse_inertia = m_inverse_inertia.data();
-  const double* __restrict radius = m_radius.data();
+  const Inertia* __restrict inertia = m_inertia.data();
   const Box cell = box;
   Moves largest{0.0, 0.0};
   for (std::size_t k = first; k < last; ++k) {
-    const double kick = half_dt * inverse_mass[k];
+    const double kick = half_dt * inertia[k].inverse_mass;
     const Vec2 f = force[k];
     // Position and velocity from the view, their home during a run (sync_from_views).
     Vec2 v = view[k].velocity + kick * f;
-    const double w = view[k].omega + half_dt * inverse_inertia[k] * torque[k];
+    const double w = view[k].omega + half_dt * inertia[k].inverse_inertia * torque[k];
     Vec2 r = view[k].position;
     // Grains follow the cell affinely in y, and the mean shear flow with them.
     const double y_old = r.y;
@@ -746,7 +747,7 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
       v.x -= cell.wrap(wrapped).y * jump;  // Lees–Edwards velocity jump
       r = wrapped;
     }
-    view[k] = {r, v, v + kick * f, w, radius[k]};
+    view[k] = {r, v, v + kick * f, w, view[k].radius};
   }
   return largest;
 }
@@ -1172,6 +1173,7 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   }
   s.finish_pairs();
   s.m_view.resize(s.size());
+  s.m_inertia.resize(s.size());
   for (std::size_t k = 0; k < s.size(); ++k) s.refresh_view(k);
   if (reference.size() != s.size()) throw InputError(path + ": corrupt checkpoint");
   s.m_peculiar = std::move(reference);

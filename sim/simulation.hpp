@@ -170,7 +170,11 @@ class Simulation {
     double radius = 0.0;
   };
   std::vector<GrainView> m_view;
-  /// Refreshes m_view[k] from the per-grain arrays.
+  /// What the drift and the totals read of a grain's mass, in one place (a copy of
+  /// m_inverse_mass, m_inverse_inertia and m_mass): one stream instead of three.
+  struct Inertia { double inverse_mass, inverse_inertia, mass; };
+  std::vector<Inertia> m_inertia;
+  /// Refreshes m_view[k] and m_inertia[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
   /// During a run (advance) the drift and the totals keep each grain's position, velocity and
   /// ω in its view only, one line instead of four; this copies them back to m_position,
