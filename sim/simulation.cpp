@@ -686,6 +686,7 @@ void Simulation::compute_forces(bool kick) {
   bool diverged = false;
   pair_forces(0, blocks(), diverged, true);
   grain_totals(0, blocks(), kick);
+  sync_from_views();  // the totals' kick, if any, went to the views
   if (diverged) check_divergence();
   sum_stress(m_stress, m_contact_stress);
 }
