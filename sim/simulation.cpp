@@ -725,7 +725,7 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
   for (std::size_t k = first; k < last; ++k) {
     const double kick = half_dt * inertia[k].inverse_mass;
     const Vec2 f = force[k];
-    // Position and velocity from the view, their home during a run (sync_from_views).
+    // Position, velocity and ω from the view, their home during a run (sync_from_views).
     Vec2 v = view[k].velocity + kick * f;
     const double w = view[k].omega + half_dt * inertia[k].inverse_inertia * torque[k];
     Vec2 r = view[k].position;
