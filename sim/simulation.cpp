@@ -69,11 +69,10 @@ Simulation::Simulation(const SimParameters& parameters, const Frame& start)
 
 void Simulation::initialise_derived() {
   const std::size_t n = m_position.size();
-  m_inverse_mass.resize(n);
-  m_inverse_inertia.resize(n);
+  m_inertia.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    m_inverse_mass[k] = 1.0 / m_mass[k];
-    m_inverse_inertia[k] = 1.0 / (0.5 * m_mass[k] * m_radius[k] * m_radius[k]);  // disk
+    const double inertia = 0.5 * m_mass[k] * m_radius[k] * m_radius[k];  // disk
+    m_inertia[k] = {1.0 / m_mass[k], 1.0 / inertia, m_mass[k]};
   }
   m_force.assign(n, Vec2{});
   m_torque.assign(n, 0.0);
@@ -178,20 +177,17 @@ void Simulation::sort_spatially(const std::vector<std::uint32_t>& order) {
   permute(m_torque);
   permute(m_radius);
   permute(m_mass);
-  permute(m_inverse_mass);
-  permute(m_inverse_inertia);
+  permute(m_inertia);
   permute(m_id);
   permute(m_original);
   m_view.resize(m_position.size());
-  m_inertia.resize(m_position.size());
   for (std::size_t k = 0; k < m_view.size(); ++k) refresh_view(k);
 }
 
 void Simulation::refresh_view(std::size_t k) {
   m_view[k] = {m_position[k], m_velocity[k],
-               m_velocity[k] + (0.5 * m_scales.dt * m_inverse_mass[k]) * m_force[k],
+               m_velocity[k] + (0.5 * m_scales.dt * m_inertia[k].inverse_mass) * m_force[k],
                m_omega[k], m_radius[k]};
-  m_inertia[k] = {m_inverse_mass[k], m_inverse_inertia[k], m_mass[k]};
 }
 
 void Simulation::sync_from_views() {
@@ -1174,7 +1170,6 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   }
   s.finish_pairs();
   s.m_view.resize(s.size());
-  s.m_inertia.resize(s.size());
   for (std::size_t k = 0; k < s.size(); ++k) s.refresh_view(k);
   if (reference.size() != s.size()) throw InputError(path + ": corrupt checkpoint");
   s.m_peculiar = std::move(reference);

@@ -139,7 +139,11 @@ class Simulation {
 
   // Per-grain arrays in internal (spatially sorted) order; m_original maps back.
   std::vector<Vec2> m_position, m_velocity, m_force;
-  std::vector<double> m_omega, m_torque, m_radius, m_mass, m_inverse_mass, m_inverse_inertia;
+  std::vector<double> m_omega, m_torque, m_radius, m_mass;
+  /// What the drift and the totals read of a grain's mass, in one place: one stream instead of
+  /// three.
+  struct Inertia { double inverse_mass, inverse_inertia, mass; };
+  std::vector<Inertia> m_inertia;
   std::vector<std::int64_t> m_id;
   std::vector<std::uint32_t> m_original;
 
@@ -170,11 +174,7 @@ class Simulation {
     double radius = 0.0;
   };
   std::vector<GrainView> m_view;
-  /// What the drift and the totals read of a grain's mass, in one place (a copy of
-  /// m_inverse_mass, m_inverse_inertia and m_mass): one stream instead of three.
-  struct Inertia { double inverse_mass, inverse_inertia, mass; };
-  std::vector<Inertia> m_inertia;
-  /// Refreshes m_view[k] and m_inertia[k] from the per-grain arrays.
+  /// Refreshes m_view[k] from the per-grain arrays.
   void refresh_view(std::size_t k);
   /// During a run (advance) the drift and the totals keep each grain's position, velocity and
   /// ω in its view only, one line instead of four; this copies them back to m_position,
