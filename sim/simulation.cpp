@@ -515,8 +515,8 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
     // are always due). About half do, at random, so a branch here would mispredict often.
     // A pair found apart is due again once the clock has advanced by a lower bound of its
     // gap: g = |r| − ρ ≥ (min(|r|², R²) − ρ²) / 2R for ρ ≤ R (no square root).
-    struct Active { std::uint32_t p; int row; double dx, dy, dist2; };  // no initialisers
-    struct Metric { double dist2, reach; };
+    struct Active { std::uint32_t p; int row; double dx, dy; };  // no initialisers
+    struct Metric { double dist2, reach; };  // apart, for the vectorised roots
     struct Roots { double dist, inverse, root_h; };
     static thread_local std::vector<Active> active;
     static thread_local std::vector<Metric> metric;
@@ -536,7 +536,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       const Vec2 dr = box.minimum_image_in_cell(b.position - a.position, row);
       const double reach = a.radius + b.radius;
       const double dist2 = norm2(dr);
-      active[count] = {p, row, dr.x, dr.y, dist2};
+      active[count] = {p, row, dr.x, dr.y};
       metric[count] = {dist2, reach};
       count += (dist2 < reach * reach) | (q.h > 0);
       due[p] = clock + (std::min(dist2, reach_bound2) - reach * reach) * inverse_two_reach;
@@ -576,7 +576,7 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       const double dh_dt = -dot(b.velocity_end - a.velocity_end + frame_velocity, n_ij);
       Vec2 force;
       double ft = 0.0;
-      if (!(c.dist2 < reach * reach)) {
+      if (!(metric[e].dist2 < reach * reach)) {
         // Opened during the last step: the spring is forgotten, and the pair gets the dashpot
         // impulse of the part of this window the contact still filled
         // (ContactLaw::dashpot_weight). Not a contact for the output.
@@ -585,7 +585,8 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
       } else {
         const Vec2 t = perp(n_ij);
         const double h = reach - dist;
-        const double slip = dot(b.velocity - a.velocity + frame_velocity, t) - (a.omega * a.radius + b.omega * b.radius);
+        const double slip = dot(b.velocity - a.velocity + frame_velocity, t) -
+                            (a.omega * a.radius + b.omega * b.radius);
         const auto f = law.evaluate(constants[c.p], h, roots[e].root_h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
