@@ -27,9 +27,6 @@ namespace gs::sim {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-/// Grains per block of the force loop. Blocks are fixed (not per thread), so every sum is
-/// taken in the same order on any number of threads.
-constexpr std::size_t grain_block = 128;
 // What one thread writes on every step must not share a cache line with what another thread
 // writes or reads: on this kind of machine a line moving between the cores costs more than a
 // pair's force. The blocks' spare sums (Sum, 24 bytes) lie four apart, so that no two blocks
@@ -43,7 +40,7 @@ Simulation::Simulation(const SimParameters& parameters) : m_parameters(parameter
   random_start();
   initialise_derived();
   rebuild_pairs();
-  compute_forces(false);
+  compute_forces();
 }
 
 Simulation::Simulation(const SimParameters& parameters, const Frame& start)
@@ -64,7 +61,7 @@ Simulation::Simulation(const SimParameters& parameters, const Frame& start)
   m_strain = 0.0;
   initialise_derived();
   rebuild_pairs();
-  compute_forces(false);
+  compute_forces();
 }
 
 void Simulation::initialise_derived() {
@@ -180,8 +177,16 @@ void Simulation::sort_spatially(const std::vector<std::uint32_t>& order) {
   permute(m_inertia);
   permute(m_id);
   permute(m_original);
+  // During a run the views hold each grain's predicted end-of-step velocity, made by the pass
+  // that last kicked it from forces that m_force no longer holds (it is kept only at the end
+  // of an advance): it moves with its grain. At the start there are no views yet.
+  std::vector<GrainView> old;
+  if (m_view.size() == order.size()) old.swap(m_view);
   m_view.resize(m_position.size());
-  for (std::size_t k = 0; k < m_view.size(); ++k) refresh_view(k);
+  for (std::size_t k = 0; k < m_view.size(); ++k) {
+    refresh_view(k);
+    if (!old.empty()) m_view[k].velocity_end = old[order[k]].velocity_end;
+  }
 }
 
 void Simulation::refresh_view(std::size_t k) {
@@ -612,44 +617,6 @@ void Simulation::pair_forces(std::size_t block_begin, std::size_t block_end, boo
   }
 }
 
-void Simulation::grain_totals(std::size_t block_begin, std::size_t block_end, bool kick) {
-  const double half_dt = 0.5 * m_scales.dt;
-  const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
-  const std::size_t n = size(), blocks = this->blocks();
-  const Sum* cross = m_cross.data();
-  const Sum* sum = m_sum.data();
-  fetch_inbound(block_begin, block_end);
-  for (std::size_t block = block_begin; block < block_end; ++block) {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
-    for (std::size_t k = first; k < last; ++k) {
-      Vec2 f = sum[k].force;
-      double ft = sum[k].ft;
-      for (std::uint32_t e = m_cross_offset[k]; e < m_cross_offset[k + 1]; ++e) {
-        const Sum& c = cross[m_cross_slots[e]];
-        f += c.force;
-        ft += c.ft;
-      }
-      // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
-      const double torque = -m_view[k].radius * ft;
-      m_force[k] = f;
-      m_torque[k] = torque;
-      // The velocity and position live in the view during a run (sync_from_views).
-      Vec2& velocity = m_view[k].velocity;
-      const Inertia& in = m_inertia[k];
-      if (kick) {
-        velocity += (half_dt * in.inverse_mass) * f;
-        m_view[k].omega += half_dt * in.inverse_inertia * torque;
-      }
-      const Vec2 dv{velocity.x - rate * (m_view[k].position.y - half_height), velocity.y};
-      const double m = in.mass;
-      s0 += m * dv.x * dv.x; s1 += m * dv.x * dv.y;
-      s2 += m * dv.y * dv.x; s3 += m * dv.y * dv.y;
-    }
-    m_partial[blocks + block].sum = {s0, s1, s2, s3};
-  }
-}
-
 void Simulation::check_divergence() const {
   for (std::size_t p = 0; p < m_pairs.size(); ++p) {
     const Pair& q = m_pairs[p];
@@ -679,13 +646,13 @@ void Simulation::sum_stress(double* total, double* contact) const {
   }
 }
 
-void Simulation::compute_forces(bool kick) {
+void Simulation::compute_forces() {
   bool diverged = false;
   pair_forces(0, blocks(), diverged, true);
-  grain_totals(0, blocks(), kick);
-  sync_from_views();  // the totals' kick, if any, went to the views
+  grain_pass<Pass::totals>(0, blocks(), m_box, true);
   if (diverged) check_divergence();
   sum_stress(m_stress, m_contact_stress);
+  m_kinetic_before = m_stress[3] - m_contact_stress[3];  // no step before: the same one
 }
 
 // --- integration -----------------------------------------------------------------------------
@@ -704,50 +671,6 @@ Box Simulation::next_box(double stress_yy, std::int64_t step, double& height_rat
   box.set_height(new_height);
   box.set_offset(box.offset() + m_scales.shear_rate * new_height * dt);
   return box;
-}
-
-Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
-  const double dt = m_scales.dt, half_dt = 0.5 * dt, rate = m_scales.shear_rate;
-  const double old_height = m_box.height(), new_height = box.height();
-  const double scale = new_height / old_height;
-  const double jump = rate * new_height, shift = 0.5 * (old_height - new_height);
-  // Raw, unaliased pointers: otherwise every store through one array reloads the others.
-  GrainView* __restrict view = m_view.data();
-  const Vec2* __restrict force = m_force.data();
-  Vec2* __restrict peculiar = m_peculiar.data();
-  const double* __restrict torque = m_torque.data();
-  const Inertia* __restrict inertia = m_inertia.data();
-  const Box cell = box;
-  Moves largest{0.0, 0.0};
-  for (std::size_t k = first; k < last; ++k) {
-    const double kick = half_dt * inertia[k].inverse_mass;
-    const Vec2 f = force[k];
-    // Position, velocity and ω from the view, their home during a run (sync_from_views).
-    Vec2 v = view[k].velocity + kick * f;
-    const double w = view[k].omega + half_dt * inertia[k].inverse_inertia * torque[k];
-    Vec2 r = view[k].position;
-    // Grains follow the cell affinely in y, and the mean shear flow with them.
-    const double y_old = r.y;
-    r.y *= scale;
-    v.x += rate * ((r.y - y_old) + shift);
-    // The displacement apart from the mean flow (shear and dilation), which sets how far pair
-    // separations can have moved since the last rebuild (commit_drift).
-    const Vec2 du = dt * Vec2{v.x - rate * (r.y - 0.5 * new_height), v.y};
-    const Vec2 u = peculiar[k] + du;
-    peculiar[k] = u;
-    largest.since_rebuild2 = std::max(largest.since_rebuild2, norm2(u));
-    largest.step2 = std::max(largest.step2, norm2(du));
-    r += dt * v;
-    if (!cell.contains(r)) {
-      // Through a copy: passing r itself by reference would keep it in memory for every
-      // grain, and the mixed-width stores and loads stall (a third of this loop's time).
-      Vec2 wrapped = r;
-      v.x -= cell.wrap(wrapped).y * jump;  // Lees–Edwards velocity jump
-      r = wrapped;
-    }
-    view[k] = {r, v, v + kick * f, w, view[k].radius};
-  }
-  return largest;
 }
 
 bool Simulation::commit_drift(const Box& box, double height_rate, const Moves& moves) {
@@ -852,7 +775,10 @@ void Simulation::advance(std::int64_t steps) {
   bool rebuild = false;  // written by thread 0 before a barrier, read after it
   const std::int64_t start = m_step;
   // One parallel region for all the steps; every phase works on fixed blocks of grains (the
-  // thread's share of them), so the results do not depend on the number of threads.
+  // thread's share of them), so the results do not depend on the number of threads. A step
+  // is three phases between barriers: the rebuild decision (thread 0), the pair forces, and
+  // one pass over the grains that closes the step and opens the next (grain_pass); only the
+  // first step of the advance is opened alone (drift) and the last closed alone.
   // The threads' shares of the blocks: contiguous, moved by one block now and then towards
   // equal busy times. Pairs are listed with i < j, so the thread of the lower blocks reads
   // the grains of the next (and, through the periodic boundary, of the last) share: on a
@@ -867,23 +793,29 @@ void Simulation::advance(std::int64_t steps) {
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    double stress_yy = m_stress[3];
-    for (std::int64_t s = 0; s < steps; ++s) {
+    // The pressure control of a step reads the contact σ_yy of the last step and the kinetic
+    // σ_yy of the step before it: grain_pass computes the kinetic part in the same pass as the
+    // drift it steers. Both parts come from the block sums, in block order.
+    double kinetic_before = m_kinetic_before, kinetic_last = m_stress[3] - m_contact_stress[3];
+    double height_rate = 0.0;
+    Box box = m_box;
+    bool opened = true;
+    try {
+      box = next_box(m_contact_stress[3] + kinetic_before, start, height_rate);
+    } catch (...) {
+      // Every thread computes the same box, so all of them stop here.
+      if (t == 0) failure = std::current_exception();
+      opened = false;
+    }
+    double clock = now();
+    if (opened) {
+      const std::size_t first = bound[t] * grain_block, last = std::min(size(), bound[t + 1] * grain_block);
+      largest[4 * t] = drift(first, last, box);  // the later steps are opened by grain_pass
+    }
+    busy[8 * t] += now() - clock;
+    for (std::int64_t s = 0; opened && s < steps; ++s) {
       const std::size_t own_begin = bound[t], own_end = bound[t + 1];
-      const std::size_t first = own_begin * grain_block, last = std::min(size(), own_end * grain_block);
-      double height_rate = 0.0;
-      Box box = m_box;
-      try {
-        box = next_box(stress_yy, start + s, height_rate);
-      } catch (...) {
-        // Every thread computes the same box, so all of them stop here.
-        if (t == 0) failure = std::current_exception();
-        break;
-      }
-      double clock = now();
-      largest[4 * t] = drift(first, last, box);
-      busy[8 * t] += now() - clock;
-      barrier.wait();
+      barrier.wait();  // every share has drifted
       if (t == 0) {
         Moves moves{0.0, 0.0};
         for (int u = 0; u < threads; ++u) {
@@ -925,22 +857,37 @@ void Simulation::advance(std::int64_t steps) {
       diverged[64 * t] = mine;
       busy[8 * t] += now() - clock;
       barrier.wait();
-      clock = now();
-      grain_totals(own_begin, own_end, true);
-      busy[8 * t] += now() - clock;
-      barrier.wait();
       bool any = false;
       for (int u = 0; u < threads; ++u) any = any || diverged[64 * u];
       if (any) break;  // after the region, check_divergence names the pair
+      // The next step's cell, from this step's contact stress (summed as in sum_stress).
+      opened = s + 1 < steps;
+      if (opened) {
+        double contact_yy = 0.0;
+        for (std::size_t u = 0; u < blocks; ++u) contact_yy += m_partial[u].sum[3];
+        try {
+          box = next_box(contact_yy / m_box.area() + kinetic_last, start + s + 1, height_rate);
+        } catch (...) {
+          if (t == 0) failure = std::current_exception();
+          opened = false;  // this step is still closed, then all threads stop
+        }
+      }
+      clock = now();
+      if (opened) largest[4 * t] = grain_pass<Pass::close_and_open>(own_begin, own_end, box, false);
+      else grain_pass<Pass::close>(own_begin, own_end, m_box, true);
+      busy[8 * t] += now() - clock;
+      barrier.wait();
       double total[4], contact[4];
       sum_stress(total, contact);
-      stress_yy = total[3];
+      kinetic_before = kinetic_last;
+      kinetic_last = total[3] - contact[3];
       if (t == 0) {
         std::copy(total, total + 4, m_stress);
         std::copy(contact, contact + 4, m_contact_stress);
+        m_kinetic_before = kinetic_before;
         finish_step();
       }
-      if (threads > 1 && (start + s + 1) % balance_every == 0) {
+      if (opened && threads > 1 && (start + s + 1) % balance_every == 0) {
         // Everyone reads the busy times before thread 0 moves the bounds.
         barrier.wait();
         if (t == 0) {
@@ -1025,7 +972,7 @@ namespace {
 
 // Version 02: the arithmetic of the force loop changed (rounding differs from 01), so a run
 // checkpointed by an older gs-sim would not continue bit for bit; such checkpoints are refused.
-constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '2'};
+constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '3'};
 
 class Binary {
  public:
@@ -1100,6 +1047,7 @@ void Simulation::save_checkpoint(const std::string& path, const std::vector<std:
     out.put(m_peculiar_max);
     out.put(std::vector<double>(m_stress, m_stress + 4));
     out.put(std::vector<double>(m_contact_stress, m_contact_stress + 4));
+    out.put(m_kinetic_before);
     out.put(extra);
     file.flush();
     if (!file) throw InputError("cannot write checkpoint " + temp);
@@ -1148,6 +1096,7 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   std::vector<double> stress, contact_stress;
   in.get(stress);
   in.get(contact_stress);
+  in.get(s.m_kinetic_before);
   in.get(extra);
   auto forces = s.m_force;
   auto torques = s.m_torque;

@@ -110,27 +110,52 @@ class Simulation {
   /// `record`: also keep each contact's f_n and f_t for the output (m_pair_force), which only
   /// the last step before a frame needs.
   void pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged, bool record);
-  /// Per-grain totals of those blocks, with `kick` the closing half kick of velocity Verlet
-  /// (so that the kinetic stress uses the full-step velocities), and the kinetic stress.
-  void grain_totals(std::size_t block_begin, std::size_t block_end, bool kick);
   /// Throws Divergence naming the first pair that went wrong.
   void check_divergence() const;
   /// Stress (total and contact part) from the block sums, in block order.
   void sum_stress(double* total, double* contact) const;
-  /// All of the above, on one thread (the start of a run).
-  void compute_forces(bool kick);
+  /// The pair forces, the grains' totals and the stress, on one thread (the start of a run).
+  void compute_forces();
   /// The cell after the pressure control of one step.
   Box next_box(double stress_yy, std::int64_t step, double& height_rate) const;
   /// Largest squared displacements apart from the mean flow, since the last rebuild and in
   /// this step.
   struct Moves { double since_rebuild2, step2; };
   /// Opening half kick, affine dilation, drift and Lees–Edwards wrap of grains [first, last)
-  /// into `box`; returns their largest displacements.
+  /// into `box`; returns their largest displacements. Opens the first step of an advance.
   Moves drift(std::size_t first, std::size_t last, const Box& box);
   /// Adopts the new cell and advances the clock of the pair checks; returns whether the
   /// Verlet list must be rebuilt.
   bool commit_drift(const Box& box, double height_rate, const Moves& moves);
+  /// What a pass over the grains does after the pair forces (grain_pass).
+  enum class Pass {
+    totals,          ///< each grain's total force and torque, and the kinetic stress
+    close,           ///< the same with the closing half kick first (the last step of an advance)
+    close_and_open,  ///< close, then open the next step into `next` as drift() does
+  };
+  /// One pass over the grains of blocks [block_begin, block_end): their totals (the block
+  /// sums and the cross slots) and the kinetic stress with the full-step velocities, and what
+  /// `pass` adds. Returns the largest displacements of an opened step. `record`: keep the
+  /// totals in m_force / m_torque (only the drift of the next advance and the output read them).
+  template <Pass pass>
+  Moves grain_pass(std::size_t block_begin, std::size_t block_end, const Box& next, bool record);
+  /// What opening a step from the current cell into `to` needs, alike for every grain (apart
+  /// from the cell itself, whose address the rare wrap passes on: the scalars stay in
+  /// registers only in a struct of their own).
+  struct Opening { double dt, half_dt, rate, scale, shift, jump, new_height; };
+  Opening opening(const Box& to) const;
+  struct GrainView;
+  /// Opens a step for one grain whose velocity, ω and position at the end of the last step
+  /// are v, w and r: the half kick (changes `kick` and `spin` of velocity and ω), the affine
+  /// dilation of the cell (and the mean shear flow with it), the drift and the Lees–Edwards
+  /// wrap; writes its view.
+  static void open_grain(const Opening& o, const Box& cell, Vec2 v, double w, Vec2 r,
+                         double radius, Vec2 kick, double spin, GrainView& view, Vec2& peculiar,
+                         Moves& largest);
   void finish_step();
+  /// Grains per block of the force loop. Blocks are fixed (not per thread), so every sum is
+  /// taken in the same order on any number of threads.
+  static constexpr std::size_t grain_block = 128;
 
   SimParameters m_parameters;
   ContactScales m_scales{};
@@ -244,6 +269,9 @@ class Simulation {
   double m_peculiar_max = 0.0;          ///< largest |peculiar displacement| since the rebuild
   double m_stress[4] = {0, 0, 0, 0};
   double m_contact_stress[4] = {0, 0, 0, 0};
+  /// Kinetic σ_yy of the step before the last: the pressure control adds the kinetic part of
+  /// the step before to the contact part of the last step (advance).
+  double m_kinetic_before = 0.0;
 };
 
 }  // namespace gs::sim

@@ -1,4 +1,5 @@
 add_library(gs_engine STATIC
+  sim/integration.cpp
   sim/parameters.cpp
   sim/simulation.cpp
 )
@@ -12,6 +13,9 @@ endif()
 # Square roots that need not set errno (the engine never reads it) vectorise: the pair loop
 # takes those of a whole block at once (pair_forces).
 target_compile_options(gs_engine PRIVATE -fno-math-errno)
+# The passes over the grains must give the same bits whether a step's closing and the next
+# one's opening run fused or apart (sim/integration.cpp): no contracted multiply-adds there.
+set_source_files_properties(sim/integration.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_executable(gs_sim sim/main.cpp)
 target_link_libraries(gs_sim PRIVATE gs_engine)

@@ -260,6 +260,52 @@ TEST(Simulation, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(frames[0], frames[1]);
 }
 
+TEST(Simulation, BatchesOfStepsDoNotChangeTheResults) {
+  // A run advances in batches between its outputs; inside a batch the per-grain pass that
+  // closes a step also opens the next, and the pressure control reads the stress parts it
+  // has at hand then. Batched or stepped one at a time, on one thread or two, a sheared
+  // cohesive run must give the same bits.
+  // Start: a loose square lattice (ν ≈ 0.7) stirred at random, which touches within a few
+  // hundred steps.
+  Frame start;
+  const int columns = 20, rows = 15;
+  start.box = Box(columns, rows, 0.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < columns; ++x) {
+      const double r = 0.45 + 0.05 * u(rng);
+      start.position.push_back({x + 0.5, y + 0.5});
+      start.radius.push_back(r);
+      start.mass.push_back(r * r / 0.2533);
+      start.velocity.push_back({0.1 * (y + 0.5 - 0.5 * rows) + 0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5)});
+      start.angular_velocity.push_back(0.0);
+      start.id.push_back(static_cast<std::int64_t>(start.id.size()));
+    }
+  SimParameters p;
+  p.cohesion_number = 1.0;
+  std::vector<Frame> frames;
+  std::vector<Observables> observed;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation one(p, start), batched(p, start);
+    for (int k = 0; k < 1500; ++k) one.step();
+    batched.advance(700);
+    batched.advance(1);
+    batched.advance(799);
+    frames.push_back(one.frame());
+    frames.push_back(batched.frame());
+    observed.push_back(one.observe());
+    observed.push_back(batched.observe());
+  }
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    EXPECT_EQ(frames[0], frames[k]) << "run " << k;
+    EXPECT_EQ(observed[0], observed[k]) << "run " << k;
+  }
+  EXPECT_GT(frames[0].contacts.size(), 100u);  // a touching packing, not a gas
+  EXPECT_NE(frames[0].box.height(), start.box.height());  // the pressure control acted
+}
+
 TEST(Simulation, CheckpointResumesBitForBit) {
   SimParameters p;
   p.grains = 200;

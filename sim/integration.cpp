@@ -1,0 +1,136 @@
+// The passes over the grains of velocity Verlet: the opening half kick and drift of a step,
+// and the totals and closing half kick after its pair forces, alone or fused with the next
+// step's opening. The fused pass and the separate ones (at the two ends of an advance) must
+// give the same bits, or the results would depend on how a run is cut into batches between
+// its outputs: a grain's opening is written once (open_grain), its closing once (grain_pass),
+// and this file is compiled without contracting multiply-adds (sim/sources.cmake), which the
+// compiler would otherwise fuse differently in each of the loops that inline them.
+#include <algorithm>
+
+#include "simulation.hpp"
+
+namespace gs::sim {
+
+Simulation::Opening Simulation::opening(const Box& to) const {
+  const double dt = m_scales.dt, rate = m_scales.shear_rate;
+  const double old_height = m_box.height(), new_height = to.height();
+  return {dt, 0.5 * dt, rate, new_height / old_height, 0.5 * (old_height - new_height),
+          rate * new_height, new_height};
+}
+
+inline void Simulation::open_grain(const Opening& o, const Box& cell, Vec2 v, double w, Vec2 r,
+                                   double radius, Vec2 kick, double spin, GrainView& view,
+                                   Vec2& peculiar, Moves& largest) {
+  v += kick;
+  w += spin;
+  // Grains follow the cell affinely in y, and the mean shear flow with them.
+  const double y_old = r.y;
+  r.y *= o.scale;
+  v.x += o.rate * ((r.y - y_old) + o.shift);
+  // The displacement apart from the mean flow (shear and dilation), which sets how far pair
+  // separations can have moved since the last rebuild (commit_drift).
+  const Vec2 du = o.dt * Vec2{v.x - o.rate * (r.y - 0.5 * o.new_height), v.y};
+  const Vec2 u = peculiar + du;
+  peculiar = u;
+  largest.since_rebuild2 = std::max(largest.since_rebuild2, norm2(u));
+  largest.step2 = std::max(largest.step2, norm2(du));
+  r += o.dt * v;
+  if (!cell.contains(r)) {
+    // Through a copy: passing r itself by reference would keep it in memory for every
+    // grain, and the mixed-width stores and loads stall (a third of this loop's time).
+    Vec2 wrapped = r;
+    v.x -= cell.wrap(wrapped).y * o.jump;  // Lees–Edwards velocity jump
+    r = wrapped;
+  }
+  // The velocity at the end of the step, predicted with these forces, for the dashpot.
+  view = {r, v, v + kick, w, radius};
+}
+
+Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
+  const Opening o = opening(box);
+  const Box cell = box;  // a copy, in registers
+  // Raw, unaliased pointers: otherwise every store through one array reloads the others.
+  GrainView* __restrict view = m_view.data();
+  const Vec2* __restrict force = m_force.data();
+  Vec2* __restrict peculiar = m_peculiar.data();
+  const double* __restrict torque = m_torque.data();
+  const Inertia* __restrict inertia = m_inertia.data();
+  Moves largest{0.0, 0.0};
+  for (std::size_t k = first; k < last; ++k) {
+    // Position, velocity and ω from the view, their home during a run (sync_from_views).
+    const GrainView& g = view[k];
+    const Inertia& in = inertia[k];
+    open_grain(o, cell, g.velocity, g.omega, g.position, g.radius, (o.half_dt * in.inverse_mass) * force[k],
+               o.half_dt * in.inverse_inertia * torque[k], view[k], peculiar[k], largest);
+  }
+  return largest;
+}
+
+template <Simulation::Pass pass>
+Simulation::Moves Simulation::grain_pass(std::size_t block_begin, std::size_t block_end,
+                                         const Box& next, bool record) {
+  const Opening o = opening(next);
+  const Box cell = next;  // a copy, in registers
+  const double rate = o.rate, half_height = 0.5 * m_box.height();
+  const std::size_t n = size(), blocks = this->blocks();
+  GrainView* __restrict view = m_view.data();
+  Vec2* __restrict peculiar = m_peculiar.data();
+  const Inertia* __restrict inertia = m_inertia.data();
+  const Sum* __restrict cross = m_cross.data();
+  const Sum* __restrict sum = m_sum.data();
+  const std::uint32_t* __restrict cross_offset = m_cross_offset.data();
+  const std::uint32_t* __restrict cross_slots = m_cross_slots.data();
+  Moves largest{0.0, 0.0};
+  fetch_inbound(block_begin, block_end);
+  for (std::size_t block = block_begin; block < block_end; ++block) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
+    for (std::size_t k = first; k < last; ++k) {
+      Vec2 f = sum[k].force;
+      double ft = sum[k].ft;
+      for (std::uint32_t e = cross_offset[k]; e < cross_offset[k + 1]; ++e) {
+        const Sum& c = cross[cross_slots[e]];
+        f += c.force;
+        ft += c.ft;
+      }
+      const GrainView& g = view[k];
+      // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
+      const double torque = -g.radius * ft;
+      if (record) {
+        m_force[k] = f;
+        m_torque[k] = torque;
+      }
+      const Inertia in = inertia[k];
+      // The velocity and ω changes of a half kick, alike for the closing and the opening one.
+      const Vec2 kick = (o.half_dt * in.inverse_mass) * f;
+      const double spin = o.half_dt * in.inverse_inertia * torque;
+      Vec2 v = g.velocity;
+      double w = g.omega;
+      if constexpr (pass != Pass::totals) {
+        // The closing half kick: the full-step velocity, for the kinetic stress.
+        v += kick;
+        w += spin;
+      }
+      const Vec2 dv{v.x - rate * (g.position.y - half_height), v.y};
+      s0 += in.mass * dv.x * dv.x; s1 += in.mass * dv.x * dv.y;
+      s2 += in.mass * dv.y * dv.x; s3 += in.mass * dv.y * dv.y;
+      if constexpr (pass == Pass::close_and_open) {
+        open_grain(o, cell, v, w, g.position, g.radius, kick, spin, view[k], peculiar[k], largest);
+      } else if constexpr (pass == Pass::close) {
+        view[k].velocity = v;
+        view[k].omega = w;
+      }
+    }
+    m_partial[blocks + block].sum = {s0, s1, s2, s3};
+  }
+  return largest;
+}
+
+template Simulation::Moves Simulation::grain_pass<Simulation::Pass::totals>(std::size_t, std::size_t,
+                                                                             const Box&, bool);
+template Simulation::Moves Simulation::grain_pass<Simulation::Pass::close>(std::size_t, std::size_t,
+                                                                            const Box&, bool);
+template Simulation::Moves Simulation::grain_pass<Simulation::Pass::close_and_open>(
+    std::size_t, std::size_t, const Box&, bool);
+
+}  // namespace gs::sim
