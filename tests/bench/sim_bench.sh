@@ -31,6 +31,7 @@ ratio() { /usr/bin/python3 -c "print('%.2f' % ($1 / $2))"; }
 [ -x "$build/tests/core_latency" ] && "$build/tests/core_latency"
 printf '%-7s %-4s %-8s %-14s %s\n' N eta threads "Mparticle-steps/s" note
 for n in "${sizes[@]}"; do
+  [ -x "$build/tests/core_latency" ] && printf '# N = %s: ' "$n" && "$build/tests/core_latency" --round-trip
   prep=$work/prep$n.h5
   [ -e "$prep" ] || "$sim" -N "$n" --strain 1.2 --pressure-damping 10 --initial-solid-fraction 0.5 \
     --frame-every 0.6 -q -o "$prep"
