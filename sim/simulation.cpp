@@ -631,7 +631,7 @@ void Simulation::check_divergence() const {
   }
 }
 
-void Simulation::sum_stress(double* total, double* contact) const {
+void Simulation::sum_stress(double* total, double* contact, double area) const {
   // Block order: the same sums on any number of threads.
   const std::size_t blocks = this->blocks();
   for (int c = 0; c < 4; ++c) total[c] = contact[c] = 0.0;
@@ -641,8 +641,8 @@ void Simulation::sum_stress(double* total, double* contact) const {
       if (b < blocks) contact[c] += m_partial[b].sum[c];
     }
   for (int c = 0; c < 4; ++c) {
-    total[c] /= m_box.area();
-    contact[c] /= m_box.area();
+    total[c] /= area;
+    contact[c] /= area;
   }
 }
 
@@ -651,7 +651,7 @@ void Simulation::compute_forces() {
   pair_forces(0, blocks(), diverged, true);
   grain_pass<Pass::totals>(0, blocks(), m_box, true);
   if (diverged) check_divergence();
-  sum_stress(m_stress, m_contact_stress);
+  sum_stress(m_stress, m_contact_stress, m_box.area());
   m_kinetic_before = m_stress[3] - m_contact_stress[3];  // no step before: the same one
 }
 
@@ -815,7 +815,9 @@ void Simulation::advance(std::int64_t steps) {
     busy[8 * t] += now() - clock;
     for (std::int64_t s = 0; opened && s < steps; ++s) {
       const std::size_t own_begin = bound[t], own_end = bound[t + 1];
-      barrier.wait();  // every share has drifted
+      // Every share has drifted: the drift above, or the pass at the end of the last step,
+      // whose barrier also serves this step (sum_stress reads the area of its own copy).
+      if (s == 0) barrier.wait();
       if (t == 0) {
         Moves moves{0.0, 0.0};
         for (int u = 0; u < threads; ++u) {
@@ -872,13 +874,14 @@ void Simulation::advance(std::int64_t steps) {
           opened = false;  // this step is still closed, then all threads stop
         }
       }
+      const double area = m_box.area();  // this step's, before thread 0 commits the next
       clock = now();
       if (opened) largest[4 * t] = grain_pass<Pass::close_and_open>(own_begin, own_end, box, false);
       else grain_pass<Pass::close>(own_begin, own_end, m_box, true);
       busy[8 * t] += now() - clock;
       barrier.wait();
       double total[4], contact[4];
-      sum_stress(total, contact);
+      sum_stress(total, contact, area);
       kinetic_before = kinetic_last;
       kinetic_last = total[3] - contact[3];
       if (t == 0) {

@@ -112,8 +112,8 @@ class Simulation {
   void pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged, bool record);
   /// Throws Divergence naming the first pair that went wrong.
   void check_divergence() const;
-  /// Stress (total and contact part) from the block sums, in block order.
-  void sum_stress(double* total, double* contact) const;
+  /// Stress (total and contact part) from the block sums, in block order, in a cell of `area`.
+  void sum_stress(double* total, double* contact, double area) const;
   /// The pair forces, the grains' totals and the stress, on one thread (the start of a run).
   void compute_forces();
   /// The cell after the pressure control of one step.
