@@ -5,6 +5,10 @@ The scene: the last frame's grains (positions, diameters, masses, velocities) in
 2D box with the same Lees-Edwards tilt, pair gran/hooke/history with gs-sim's k_n, k_t = k_n/2,
 mu = 0.4 and the damping of the mean pair (gamma_n = g_n / m_eff, m_eff = m/2), fix deform xy
 erate gamma-dot remap v, fix nve/sphere at the cell height of the frame, and gs-sim's dt.
+Beside it, in.granular: the same scene with pair granular (hooke, linear_history, damping
+tsuji), whose damping alpha (m_eff k_n)^1/2 is gs-sim's for every pair when alpha(e) of Tsuji's
+polynomial (LAMMPS's pair_granular documentation) is gs-sim's 2 zeta: e = 0.1 for every pair,
+as in gs-sim, where gran/hooke/history gives it only to the mean pair.
 """
 import math
 import sys
@@ -30,6 +34,20 @@ e = float(p["restitution"])
 zeta = -math.log(e) / math.sqrt(math.pi ** 2 + math.log(e) ** 2)
 gamma_n = 2 * zeta * math.sqrt(0.5 * kn) / 0.5  # g_n / m_eff for the mean pair (m_eff = 1/2)
 n = len(r)
+
+
+def tsuji_alpha(x):
+    return (1.2728 - 4.2783 * x + 11.087 * x ** 2 - 22.348 * x ** 3 + 27.467 * x ** 4
+            - 18.022 * x ** 5 + 4.8218 * x ** 6)
+
+
+# The input restitution whose Tsuji alpha is 2 zeta (alpha falls monotonically on [0, 1]).
+low, high = 0.0, 1.0
+for _ in range(200):
+    mid = 0.5 * (low + high)
+    low, high = (mid, high) if tsuji_alpha(mid) > 2 * zeta else (low, mid)
+tsuji_e = 0.5 * (low + high)
+assert abs(tsuji_alpha(tsuji_e) - 2 * zeta) < 1e-12 * 2 * zeta
 density = m[0] / (math.pi * r[0] ** 2)
 
 with open(f"{out}/scene.data", "w") as s:
@@ -42,8 +60,14 @@ with open(f"{out}/scene.data", "w") as s:
     for k in range(n):
         s.write(f"{k + 1} {v[k, 0]:.17g} {v[k, 1]:.17g} 0 0 0 0\n")
 
-with open(f"{out}/in.scene", "w") as s:
-    s.write(f"""units lj
+pair = {
+    "scene": f"pair_style gran/hooke/history {kn} {kt} {gamma_n} 0.0 {mu} 0\npair_coeff * *",
+    "granular": f"pair_style granular\npair_coeff * * hooke {kn} {tsuji_e!r} tangential linear_history "
+                f"{kt} 0.0 {mu} damping tsuji",
+}
+for name, style in pair.items():
+    with open(f"{out}/in.{name}", "w") as s:
+        s.write(f"""units lj
 dimension 2
 atom_style sphere
 boundary p p p
@@ -51,8 +75,7 @@ comm_modify vel yes
 read_data {out}/scene.data
 neighbor 0.3 bin
 neigh_modify delay 0 every 1 check yes
-pair_style gran/hooke/history {kn} {kt} {gamma_n} 0.0 {mu} 0
-pair_coeff * *
+{style}
 timestep {dt}
 fix integrate all nve/sphere disc
 fix shear all deform 1 xy erate {rate} remap v

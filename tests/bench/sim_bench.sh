@@ -4,7 +4,9 @@
 # For each N: a dense sheared state is prepared once (cached in WORK_DIR), then gs-sim runs
 # about 4e7 particle-steps from it at I = 0.1, eta = 0 and eta = 1, on 1 and 2 threads, and
 # LAMMPS (Debian's lmp, pair gran/hooke/history, fix deform xy erate remap v, fix nve/sphere)
-# runs the same grains, stiffness, damping, friction and time step on 1 process.
+# runs the same grains, stiffness, damping, friction and time step on 1 process; so does its
+# pair granular with Tsuji damping matched to e = 0.1 for every pair, as in gs-sim (the ratio
+# the targets name is against gran/hooke/history, the faster of the two).
 # Every figure (gs-sim and LAMMPS) is the best of REPEAT rounds (default 2), because these
 # machines are noisy; each round runs every configuration once, LAMMPS included. The "2 processes" line runs two single-thread gs-sim at once: their
 # summed throughput over one alone is what two cores of this machine give to independent work,
@@ -46,6 +48,7 @@ for n in "${sizes[@]}"; do
   declare -A result=()
   [ "$have_lammps" -eq 1 ] && /usr/bin/python3 "$root/tests/bench/lammps_scene.py" "$prep" "$work" "$steps"
   lammps_runs=""
+  granular_runs=""
   for r in $(seq "$repeat"); do
     # LAMMPS in the same round as gs-sim, so that a change of the machine's speed during the
     # script touches both sides of the ratio alike.
@@ -53,6 +56,9 @@ for n in "${sizes[@]}"; do
       lmp -in "$work/in.scene" -log "$work/lammps.log" -screen none >/dev/null
       loop=$(awk '/^Loop time of/ {print $4}' "$work/lammps.log")
       lammps_runs="$lammps_runs $(/usr/bin/python3 -c "print('%.2f' % ($n * $steps / $loop / 1e6))")"
+      lmp -in "$work/in.granular" -log "$work/lammps.log" -screen none >/dev/null
+      loop=$(awk '/^Loop time of/ {print $4}' "$work/lammps.log")
+      granular_runs="$granular_runs $(/usr/bin/python3 -c "print('%.2f' % ($n * $steps / $loop / 1e6))")"
     fi
     for eta in 0 1; do
       for threads in 1 2; do
@@ -78,7 +84,9 @@ for n in "${sizes[@]}"; do
     lammps=$(best $lammps_runs)
     printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 1 "$lammps" "LAMMPS gran/hooke/history, nve/sphere; best of:$lammps_runs"
     echo "$n lammps 1 $lammps" >>"$work/gs-sim.txt"
-    summary="gs-sim/LAMMPS on 1 thread $(ratio "$one" "$lammps"); $summary"
+    granular=$(best $granular_runs)
+    printf '%-7s %-4s %-8s %-14s %s\n' "$n" 0 1 "$granular" "LAMMPS granular, e = 0.1 every pair (tsuji); best of:$granular_runs"
+    summary="gs-sim/LAMMPS on 1 thread $(ratio "$one" "$lammps") (granular: $(ratio "$one" "$granular")); $summary"
   fi
   echo "# N = $n: $summary"
   unset result
