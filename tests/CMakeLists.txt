@@ -5,8 +5,9 @@ function(gs_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main ${GS_TEST_LIBS})
   # Passive OpenMP waits: ctest -j2 runs two multi-threaded tests on two cores, and spinning
-  # threads would then starve each other.
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
+  # threads would then starve each other. A unit test takes seconds; one that deadlocks (a
+  # thread left at a barrier) fails after five minutes instead of holding the suite.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT 300 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        DISCOVERY_TIMEOUT 60)
 endfunction()

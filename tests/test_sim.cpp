@@ -306,6 +306,42 @@ TEST(Simulation, BatchesOfStepsDoNotChangeTheResults) {
   EXPECT_NE(frames[0].box.height(), start.box.height());  // the pressure control acted
 }
 
+TEST(Simulation, ACollapsingCellStopsEveryThreadAtTheSameStep) {
+  // Grains at rest on a lattice three diameters apart in y (σ_yy = 0) under a pressure control
+  // far too fast: each step takes 0.55 of the first height off the cell, so the second step of
+  // a batch would make it negative (the rows, then 1.35 apart, never touch). The first step
+  // opens the batch alone; the second cell is computed where one step closes and the next
+  // opens, and every thread must leave there, none left waiting at a barrier.
+  Frame start;
+  const int columns = 12, rows = 12;  // two blocks of the force loop, so two threads run
+  start.box = Box(1.5 * columns, 3.0 * rows, 0.0);
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < columns; ++x) {
+      start.position.push_back({1.5 * (x + 0.5), 3.0 * (y + 0.5)});
+      start.radius.push_back(0.5);
+      start.mass.push_back(1.0);
+      start.velocity.push_back({0.0, 0.0});
+      start.angular_velocity.push_back(0.0);
+      start.id.push_back(static_cast<std::int64_t>(start.id.size()));
+    }
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    SimParameters p;
+    const double dt = Simulation(p, start).scales().dt;
+    p.pressure_damping = dt * start.box.length() / (0.55 * start.box.height());
+    Simulation collapsing(p, start);
+    try {
+      collapsing.advance(100);
+      ADD_FAILURE() << "no divergence on " << threads << " threads";
+    } catch (const Divergence& e) {
+      EXPECT_NE(std::string(e.what()).find("cell height became"), std::string::npos) << e.what();
+      EXPECT_EQ(e.step, 1) << e.what();
+      EXPECT_EQ(collapsing.step_count(), 1);  // the first step was completed
+    }
+    EXPECT_NEAR(collapsing.box().height(), 0.45 * start.box.height(), 1e-9 * start.box.height());
+  }
+}
+
 TEST(Simulation, CheckpointResumesBitForBit) {
   SimParameters p;
   p.grains = 200;
