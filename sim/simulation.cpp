@@ -631,16 +631,19 @@ void Simulation::check_divergence() const {
   }
 }
 
+double Simulation::contact_sum(int c) const {
+  double sum = 0.0;
+  for (std::size_t b = 0; b < blocks(); ++b) sum += m_partial[b].sum[c];
+  return sum;
+}
+
 void Simulation::sum_stress(double* total, double* contact, double area) const {
-  // Block order: the same sums on any number of threads.
+  // Block order: the same sums on any number of threads. The kinetic sums follow the pair
+  // sums in m_partial, so the total continues the contact part's sum.
   const std::size_t blocks = this->blocks();
-  for (int c = 0; c < 4; ++c) total[c] = contact[c] = 0.0;
-  for (std::size_t b = 0; b < m_partial.size(); ++b)
-    for (int c = 0; c < 4; ++c) {
-      total[c] += m_partial[b].sum[c];
-      if (b < blocks) contact[c] += m_partial[b].sum[c];
-    }
   for (int c = 0; c < 4; ++c) {
+    contact[c] = total[c] = contact_sum(c);
+    for (std::size_t b = blocks; b < m_partial.size(); ++b) total[c] += m_partial[b].sum[c];
     total[c] /= area;
     contact[c] /= area;
   }
@@ -862,13 +865,11 @@ void Simulation::advance(std::int64_t steps) {
       bool any = false;
       for (int u = 0; u < threads; ++u) any = any || diverged[64 * u];
       if (any) break;  // after the region, check_divergence names the pair
-      // The next step's cell, from this step's contact stress (summed as in sum_stress).
+      // The next step's cell, from this step's contact stress (the sum sum_stress takes).
       opened = s + 1 < steps;
       if (opened) {
-        double contact_yy = 0.0;
-        for (std::size_t u = 0; u < blocks; ++u) contact_yy += m_partial[u].sum[3];
         try {
-          box = next_box(contact_yy / m_box.area() + kinetic_last, start + s + 1, height_rate);
+          box = next_box(contact_sum(3) / m_box.area() + kinetic_last, start + s + 1, height_rate);
         } catch (...) {
           if (t == 0) failure = std::current_exception();
           opened = false;  // this step is still closed, then all threads stop

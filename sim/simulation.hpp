@@ -112,6 +112,9 @@ class Simulation {
   void pair_forces(std::size_t block_begin, std::size_t block_end, bool& diverged, bool record);
   /// Throws Divergence naming the first pair that went wrong.
   void check_divergence() const;
+  /// Component c (xx, xy, yx, yy) of the blocks' pair stress sums, in block order, not yet
+  /// divided by the area.
+  double contact_sum(int c) const;
   /// Stress (total and contact part) from the block sums, in block order, in a cell of `area`.
   void sum_stress(double* total, double* contact, double area) const;
   /// The pair forces, the grains' totals and the stress, on one thread (the start of a run).
