@@ -21,6 +21,7 @@
 #include <exception>
 
 #include "error.hpp"
+#include "shares.hpp"
 
 namespace gs::sim {
 
@@ -782,8 +783,8 @@ void Simulation::advance(std::int64_t steps) {
   // is three phases between barriers: the rebuild decision (thread 0), the pair forces, and
   // one pass over the grains that closes the step and opens the next (grain_pass); only the
   // first step of the advance is opened alone (drift) and the last closed alone.
-  // The threads' shares of the blocks: contiguous, moved by one block now and then towards
-  // equal busy times. Pairs are listed with i < j, so the thread of the lower blocks reads
+  // The threads' shares of the blocks: contiguous, set every 64 steps from the measured busy
+  // times (rebalance). Pairs are listed with i < j, so the thread of the lower blocks reads
   // the grains of the next (and, through the periodic boundary, of the last) share: on a
   // machine where memory moves slowly between cores its share must be smaller. The shares do
   // not change the results.
@@ -895,11 +896,7 @@ void Simulation::advance(std::int64_t steps) {
         // Everyone reads the busy times before thread 0 moves the bounds.
         barrier.wait();
         if (t == 0) {
-          for (int u = 0; u + 1 < threads; ++u) {
-            const double left = busy[8 * u], right = busy[8 * (u + 1)];
-            if (left > 1.1 * right && bound[u + 1] > bound[u] + 1) --bound[u + 1];
-            else if (right > 1.1 * left && bound[u + 2] > bound[u + 1] + 1) ++bound[u + 1];
-          }
+          balance_shares(bound, busy, 8);
           for (int u = 0; u < threads; ++u) busy[8 * u] = 0.0;
         }
         barrier.wait();

@@ -9,6 +9,7 @@
 
 #include "error.hpp"
 #include "fixtures.hpp"
+#include "shares.hpp"
 #include "simulation.hpp"
 
 using namespace gs;
@@ -245,6 +246,41 @@ TEST(Simulation, RejectsATimeStepAboveTheStabilityBound) {
   p.grains = 100;
   p.time_step = 0.7;
   EXPECT_THROW(Simulation{p}, UsageError);
+}
+
+// A thread on a core that gets through its blocks at half the speed of the other's ends with
+// the share that makes both finish at once; busy times within 10 % move nothing; every thread
+// keeps a block however slow it is.
+TEST(Shares, FollowTheThreadsSpeedsSoThatTheyFinishTogether) {
+  // 8 blocks, 4 each; thread 0 took twice as long: 1 block per unit against 2.
+  std::vector<std::size_t> bound{0, 4, 8};
+  balance_shares(bound, {4.0, 2.0});
+  ASSERT_EQ(bound.front(), 0u);
+  ASSERT_EQ(bound.back(), 8u);
+  // Predicted times at the measured speeds: thread 0 (bound[1] blocks at 1 per unit) and
+  // thread 1 (8 - bound[1] at 2 per unit) differ by less than one block of either.
+  const double t0 = bound[1] / 1.0, t1 = (8.0 - bound[1]) / 2.0;
+  EXPECT_LE(std::abs(t0 - t1), 1.0);
+  EXPECT_EQ(bound[1], 3u);  // 8 x 1/3, rounded
+  // 125 blocks (N = 16000) on three cores of speeds 1 : 0.72 : 1, all shares equal at first.
+  std::vector<std::size_t> three{0, 42, 84, 125};
+  balance_shares(three, {42.0, 42.0 / 0.72, 41.0});
+  const double speed[3] = {1.0, 0.72, 1.0};
+  double slowest = 0.0, fastest = 1e300;
+  for (int u = 0; u < 3; ++u) {
+    const double time = (three[u + 1] - three[u]) / speed[u];
+    slowest = std::max(slowest, time);
+    fastest = std::min(fastest, time);
+  }
+  EXPECT_LT(slowest - fastest, 2.0 / 0.72);  // within a block of the slow core, either side
+  // Within 10 %: unchanged.
+  std::vector<std::size_t> close{0, 4, 8};
+  balance_shares(close, {1.05, 1.0});
+  EXPECT_EQ(close[1], 4u);
+  // A thread a thousand times slower still keeps one block.
+  std::vector<std::size_t> lopsided{0, 4, 8};
+  balance_shares(lopsided, {4000.0, 4.0});
+  EXPECT_EQ(lopsided[1], 1u);
 }
 
 TEST(Simulation, ResultsDoNotDependOnTheThreadCount) {
