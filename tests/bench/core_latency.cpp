@@ -9,6 +9,7 @@
 // does), and the step ends with further barriers. Any decomposition must move the boundary
 // grains' state every step and synchronise at least once; the engine today passes three
 // barriers a step. Subtracted from the 1.8x budget (T1/1.8 - T1/2) it bounds the speed-up.
+// Last, the same sharing around a step of private work, and the speed-up it leaves.
 #include <pthread.h>
 #include <sched.h>
 
@@ -103,6 +104,69 @@ double shared_step(int lines, int barriers, long rounds) {
   return std::chrono::duration<double, std::nano>(stop - start).count() / static_cast<double>(rounds);
 }
 
+/// A step of private work (sweeps over arrays of `work` doubles in all, each touched by one
+/// thread only) done by one thread, and split in two halves on two threads with `lines` lines
+/// each way and three barriers, as a 2-thread step of the engine; best of 5 each.
+struct Split {
+  double step_us;  ///< a step on one thread
+  double speedup;  ///< on two
+};
+
+Split split_step(int work, int lines, long rounds) {
+  std::vector<double> data[2];
+  for (auto& d : data) d.assign(static_cast<std::size_t>(work) / 2, 1.0);
+  std::vector<Line> side[2];
+  for (auto& s : side) s.resize(static_cast<std::size_t>(lines));
+  auto sweep = [](std::vector<double>& a, double x) {
+    double s = 0.0;
+    for (double& v : a) {
+      v = v * 0.999 + x;
+      s += v * v;
+    }
+    return s;
+  };
+  std::atomic<double> sink{0.0};
+  auto time = [&](int threads) {
+    SpinBarrier barrier;
+    auto body = [&](int me) {
+      double seen = 0.0;
+      for (long r = 0; r < rounds; ++r) {
+        const double x = static_cast<double>(r);
+        if (threads == 1) {
+          seen += sweep(data[0], x) + sweep(data[1], x);
+          continue;
+        }
+        seen += sweep(data[me], x);
+        for (Line& l : side[me]) l.value[0] = r;
+        barrier.wait();
+        for (const Line& l : side[1 - me]) seen += static_cast<double>(l.value[0]);
+        barrier.wait();
+        barrier.wait();
+      }
+      sink = sink + seen;
+    };
+    const auto start = std::chrono::steady_clock::now();
+    if (threads == 1) {
+      body(0);
+    } else {
+      std::thread partner([&] {
+        pin(1);
+        body(1);
+      });
+      body(0);
+      partner.join();
+    }
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
+           static_cast<double>(rounds);
+  };
+  double one = 1e300, two = 1e300;
+  for (int trial = 0; trial < 5; ++trial) {
+    one = std::min(one, time(1));
+    two = std::min(two, time(2));
+  }
+  return {one, one / two};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,6 +189,13 @@ int main(int argc, char** argv) {
       three = std::min(three, shared_step(lines, 3, 20000));
     }
     std::printf("  %4d  %6.2f  %6.2f\n", lines, one / 1000.0, three / 1000.0);
+  }
+  // The same sharing around real work: what this machine allows a 2-thread step of a given
+  // length (the engine's step at N = 1000 lasts about 20 us on one thread).
+  std::printf("a step of private work split in two, 64 lines each way, 3 barriers, best of 5 x 2e4:\n");
+  for (int work : {16000, 32000, 64000}) {
+    const Split split = split_step(work, 64, 20000);
+    std::printf("  %5.1f us a step on 1 thread: speed-up %.2f on 2\n", split.step_us, split.speedup);
   }
   return 0;
 }
