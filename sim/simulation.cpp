@@ -784,7 +784,7 @@ void Simulation::advance(std::int64_t steps) {
   // one pass over the grains that closes the step and opens the next (grain_pass); only the
   // first step of the advance is opened alone (drift) and the last closed alone.
   // The threads' shares of the blocks: contiguous, set every 64 steps from the measured busy
-  // times (rebalance). Pairs are listed with i < j, so the thread of the lower blocks reads
+  // times (balance_shares). Pairs are listed with i < j, so the thread of the lower blocks reads
   // the grains of the next (and, through the periodic boundary, of the last) share: on a
   // machine where memory moves slowly between cores its share must be smaller. The shares do
   // not change the results.

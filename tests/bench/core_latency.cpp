@@ -106,13 +106,14 @@ double shared_step(int lines, int barriers, long rounds) {
 
 /// A step of private work (sweeps over arrays of `work` doubles in all, each touched by one
 /// thread only) done by one thread, and split in two halves on two threads with `lines` lines
-/// each way and three barriers, as a 2-thread step of the engine; best of 5 each.
+/// each way and `barriers` barriers (the engine passes three a step; no velocity-Verlet step
+/// with the pressure control and the pair clock can pass fewer than two); best of 5 each.
 struct Split {
   double step_us;  ///< a step on one thread
   double speedup;  ///< on two
 };
 
-Split split_step(int work, int lines, long rounds) {
+Split split_step(int work, int lines, int barriers, long rounds) {
   std::vector<double> data[2];
   for (auto& d : data) d.assign(static_cast<std::size_t>(work) / 2, 1.0);
   std::vector<Line> side[2];
@@ -140,8 +141,7 @@ Split split_step(int work, int lines, long rounds) {
         for (Line& l : side[me]) l.value[0] = r;
         barrier.wait();
         for (const Line& l : side[1 - me]) seen += static_cast<double>(l.value[0]);
-        barrier.wait();
-        barrier.wait();
+        for (int b = 1; b < barriers; ++b) barrier.wait();
       }
       sink = sink + seen;
     };
@@ -192,10 +192,10 @@ int main(int argc, char** argv) {
   }
   // The same sharing around real work: what this machine allows a 2-thread step of a given
   // length (the engine's step at N = 1000 lasts about 20 us on one thread).
-  std::printf("a step of private work split in two, 64 lines each way, 3 barriers, best of 5 x 2e4:\n");
+  std::printf("a step of private work split in two, 64 lines each way, best of 5 x 2e4: speed-up on 2 threads with 2 and 3 barriers\n");
   for (int work : {16000, 32000, 64000}) {
-    const Split split = split_step(work, 64, 20000);
-    std::printf("  %5.1f us a step on 1 thread: speed-up %.2f on 2\n", split.step_us, split.speedup);
+    const Split two = split_step(work, 64, 2, 20000), three = split_step(work, 64, 3, 20000);
+    std::printf("  %5.1f us a step on 1 thread: %.2f  %.2f\n", three.step_us, two.speedup, three.speedup);
   }
   return 0;
 }
