@@ -71,25 +71,42 @@ struct alignas(64) Line {
   long value[8];
 };
 
-/// Mean time of one shared step, in nanoseconds: write `lines` own lines, barrier, read the
-/// partner's `lines` lines, then `barriers - 1` more barriers.
-double shared_step(int lines, int barriers, long rounds) {
+/// A thread's private work in a step: a sweep over an array no other thread touches.
+double sweep(std::vector<double>& a, double x) {
+  double s = 0.0;
+  for (double& v : a) {
+    v = v * 0.999 + x;
+    s += v * v;
+  }
+  return s;
+}
+
+/// Mean time of one shared step, in nanoseconds: sweep `work` / 2 private doubles, write
+/// `lines` own lines, barrier, read the partner's `lines` lines, then `barriers - 1` more
+/// barriers.
+double shared_step(int lines, int barriers, long rounds, int work = 0) {
   // Two buffers a side, used in turn: with one barrier a step, a thread may write its next
   // step's lines while its partner still reads this step's.
   std::vector<Line> side[2][2];
   for (auto& s : side)
     for (auto& buffer : s) buffer.resize(static_cast<std::size_t>(lines));
+  std::vector<double> data[2];
+  for (auto& d : data) d.assign(static_cast<std::size_t>(work) / 2, 1.0);
   SpinBarrier barrier;
   std::atomic<long> sink{0};
+  std::atomic<double> spent{0.0};
   auto run = [&](int me) {
     long seen = 0;
+    double swept = 0.0;
     for (long r = 0; r < rounds; ++r) {
+      if (work > 0) swept += sweep(data[me], static_cast<double>(r));
       for (Line& l : side[me][r & 1]) l.value[0] = r;
       barrier.wait();
       for (const Line& l : side[1 - me][r & 1]) seen += l.value[0];
       for (int b = 1; b < barriers; ++b) barrier.wait();
     }
     sink += seen;
+    spent = spent + swept;
   };
   std::thread partner([&] {
     pin(1);
@@ -104,67 +121,16 @@ double shared_step(int lines, int barriers, long rounds) {
   return std::chrono::duration<double, std::nano>(stop - start).count() / static_cast<double>(rounds);
 }
 
-/// A step of private work (sweeps over arrays of `work` doubles in all, each touched by one
-/// thread only) done by one thread, and split in two halves on two threads with `lines` lines
-/// each way and `barriers` barriers (the engine passes three a step; no velocity-Verlet step
-/// with the pressure control and the pair clock can pass fewer than two); best of 5 each.
-struct Split {
-  double step_us;  ///< a step on one thread
-  double speedup;  ///< on two
-};
-
-Split split_step(int work, int lines, int barriers, long rounds) {
-  std::vector<double> data[2];
-  for (auto& d : data) d.assign(static_cast<std::size_t>(work) / 2, 1.0);
-  std::vector<Line> side[2];
-  for (auto& s : side) s.resize(static_cast<std::size_t>(lines));
-  auto sweep = [](std::vector<double>& a, double x) {
-    double s = 0.0;
-    for (double& v : a) {
-      v = v * 0.999 + x;
-      s += v * v;
-    }
-    return s;
-  };
-  std::atomic<double> sink{0.0};
-  auto time = [&](int threads) {
-    SpinBarrier barrier;
-    auto body = [&](int me) {
-      double seen = 0.0;
-      for (long r = 0; r < rounds; ++r) {
-        const double x = static_cast<double>(r);
-        if (threads == 1) {
-          seen += sweep(data[0], x) + sweep(data[1], x);
-          continue;
-        }
-        seen += sweep(data[me], x);
-        for (Line& l : side[me]) l.value[0] = r;
-        barrier.wait();
-        for (const Line& l : side[1 - me]) seen += static_cast<double>(l.value[0]);
-        for (int b = 1; b < barriers; ++b) barrier.wait();
-      }
-      sink = sink + seen;
-    };
-    const auto start = std::chrono::steady_clock::now();
-    if (threads == 1) {
-      body(0);
-    } else {
-      std::thread partner([&] {
-        pin(1);
-        body(1);
-      });
-      body(0);
-      partner.join();
-    }
-    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
-           static_cast<double>(rounds);
-  };
-  double one = 1e300, two = 1e300;
-  for (int trial = 0; trial < 5; ++trial) {
-    one = std::min(one, time(1));
-    two = std::min(two, time(2));
-  }
-  return {one, one / two};
+/// The work of a shared step (`work` doubles) done by one thread alone, in nanoseconds a step.
+double alone_step(int work, long rounds) {
+  std::vector<double> data(static_cast<std::size_t>(work) / 2, 1.0), other = data;
+  double swept = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long r = 0; r < rounds; ++r)
+    swept += sweep(data, static_cast<double>(r)) + sweep(other, static_cast<double>(r));
+  const auto stop = std::chrono::steady_clock::now();
+  if (!(swept > 0)) std::printf("alone step: wrong sum\n");
+  return std::chrono::duration<double, std::nano>(stop - start).count() / static_cast<double>(rounds);
 }
 
 }  // namespace
@@ -192,10 +158,18 @@ int main(int argc, char** argv) {
   }
   // The same sharing around real work: what this machine allows a 2-thread step of a given
   // length (the engine's step at N = 1000 lasts about 20 us on one thread).
+  // The step of the engine is private work with this sharing around it (the sweeps stand for
+  // it; no velocity-Verlet step with this pressure control and pair clock passes fewer than two
+  // barriers): the speed-up it leaves, for steps of a given length (about 20 us at N = 1000).
   std::printf("a step of private work split in two, 64 lines each way, best of 5 x 2e4: speed-up on 2 threads with 2 and 3 barriers\n");
   for (int work : {16000, 32000, 64000}) {
-    const Split two = split_step(work, 64, 2, 20000), three = split_step(work, 64, 3, 20000);
-    std::printf("  %5.1f us a step on 1 thread: %.2f  %.2f\n", three.step_us, two.speedup, three.speedup);
+    double one = 1e300, two = 1e300, three = 1e300;
+    for (int trial = 0; trial < 5; ++trial) {
+      one = std::min(one, alone_step(work, 20000));
+      two = std::min(two, shared_step(64, 2, 20000, work));
+      three = std::min(three, shared_step(64, 3, 20000, work));
+    }
+    std::printf("  %5.1f us a step on 1 thread: %.2f  %.2f\n", one / 1000.0, one / two, one / three);
   }
   return 0;
 }
