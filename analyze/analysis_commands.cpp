@@ -12,8 +12,10 @@
 #include "commands.hpp"
 #include "correlation.hpp"
 #include "error.hpp"
+#include "json.hpp"
 #include "options.hpp"
 #include "persistence.hpp"
+#include "rheology.hpp"
 #include "statistics.hpp"
 #include "stream.hpp"
 #include "tessellation.hpp"
@@ -22,54 +24,6 @@
 namespace gs::analyze {
 
 namespace {
-
-/// Small JSON writer for flat summaries: keys in insertion order, numbers at full precision.
-class Json {
- public:
-  Json& number(const std::string& key, double v) {
-    item(key) << (std::isfinite(v) ? format(v) : "null");
-    return *this;
-  }
-  Json& text(const std::string& key, const std::string& v) {
-    item(key) << '"' << json_escape(v) << '"';
-    return *this;
-  }
-  Json& boolean(const std::string& key, bool v) {
-    item(key) << (v ? "true" : "false");
-    return *this;
-  }
-  Json& array(const std::string& key, const std::vector<double>& v) {
-    auto& out = item(key);
-    out << '[';
-    for (std::size_t k = 0; k < v.size(); ++k) out << (k ? ", " : "") << format(v[k]);
-    out << ']';
-    return *this;
-  }
-  /// Nests a JSON value, indenting its lines one level deeper.
-  Json& raw(const std::string& key, const std::string& json) {
-    auto& out = item(key);
-    for (char c : json) {
-      out << c;
-      if (c == '\n') out << "  ";
-    }
-    return *this;
-  }
-  std::string str() const { return "{" + m_body.str() + (m_first ? "}" : "\n}"); }
-
- private:
-  static std::string format(double v) {
-    std::ostringstream s;
-    s << std::setprecision(10) << v;
-    return s.str();
-  }
-  std::ostream& item(const std::string& key) {
-    m_body << (m_first ? "\n  \"" : ",\n  \"") << key << "\": ";
-    m_first = false;
-    return m_body;
-  }
-  std::ostringstream m_body;
-  bool m_first = true;
-};
 
 std::string fit_json(const ExponentialFit& f) {
   return Json()
@@ -95,129 +49,23 @@ void print_fit(std::ostream& out, const std::string& name, const ExponentialFit&
     out << name << ": " << f.verdict << "\n";
 }
 
-double parameter(const Parameters& p, const std::string& key, double fallback) {
-  const auto it = p.find(key);
-  if (it == p.end()) return fallback;
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    return fallback;
-  }
-}
-
-// --- rheology --------------------------------------------------------------------------------
-
-struct Rheology {
-  std::string source;
-  double inertial_number = NAN, cohesion_number = NAN, measured_inertial_number = NAN;
-  double steady_strain = 0.0;
-  std::size_t samples = 0, steady_samples = 0;
-  Estimate solid_fraction, pressure, shear_stress, friction, coordination;
-  bool steady = false;
-  std::string verdict;
-};
-
-Rheology rheology_of(const std::string& path) {
-  auto reader = open_reader(path);
-  std::vector<Observables> o;
-  if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
-    o = archive->observables();  // an archive keeps them apart: no frame needs decoding
-  } else {
-    while (auto r = reader->next())
-      if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
-    report_tail(*reader);
-  }
-  Rheology r;
-  r.source = reader->source();
-  if (o.size() < 16)
-    throw InputError(r.source + ": only " + std::to_string(o.size()) +
-                     " observable samples; rheology needs at least 16");
-  r.samples = o.size();
-  r.inertial_number = parameter(reader->parameters(), "inertial_number", NAN);
-  r.cohesion_number = parameter(reader->parameters(), "cohesion_number", NAN);
-  std::vector<double> nu, p;
-  for (const auto& s : o) {
-    nu.push_back(s.solid_fraction);
-    p.push_back(s.pressure);
-  }
-  // The steady state begins once both ν and σ_yy have stopped drifting.
-  const std::size_t start = std::max(steady_state_start(nu), steady_state_start(p));
-  r.steady_strain = o[start].strain;
-  std::vector<double> sn, sp, ss, sm, sz;
-  for (std::size_t k = start; k < o.size(); ++k) {
-    sn.push_back(o[k].solid_fraction);
-    sp.push_back(o[k].pressure);
-    ss.push_back(-o[k].stress[1]);  // S = −σ_xy (docs/notation.md)
-    sm.push_back(0.0);
-    sz.push_back(o[k].coordination);
-  }
-  r.steady_samples = sn.size();
-  r.solid_fraction = block_average(sn);
-  r.pressure = block_average(sp);
-  r.shear_stress = block_average(ss);
-  // μ* = ⟨S⟩/⟨P⟩, a ratio of means: the mean of S/P is biased where P fluctuates. Its error
-  // comes from blocking the linearised series S − μ* P (delta method).
-  const double mu = r.shear_stress.mean / r.pressure.mean;
-  for (std::size_t k = 0; k < sm.size(); ++k) sm[k] = (ss[k] - mu * sp[k]) / r.pressure.mean;
-  r.friction = block_average(sm);
-  r.friction.mean = mu;
-  r.coordination = block_average(sz);
-  // Measured I uses the mean pressure actually reached: I = γ̇ sqrt(m / ⟨σ_yy⟩).
-  r.measured_inertial_number = r.inertial_number / std::sqrt(r.pressure.mean);
-  const double span = o.back().strain - r.steady_strain;
-  if (r.steady_samples < 64 || span < 0.25 * (o.back().strain - o.front().strain)) {
-    r.verdict = "not steady: only " + std::to_string(r.steady_samples) + " samples over strain " +
-                brief(span) + " after the transient; run longer";
-  } else if (std::abs(r.pressure.mean - 1.0) > 3.0 * r.pressure.error + 0.02) {
-    r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
-                brief(r.pressure.error);
-  } else if (r.pressure.error > 0.1) {
-    // An oscillating cell height gives a mean near P with an error bar so wide that it cannot
-    // tell (g_P too small for the stiffness): not a controlled pressure either.
-    r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
-                brief(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell; " +
-                "raise --pressure-damping)";
-  } else {
-    r.steady = true;
-    r.verdict = "steady";
-  }
-  return r;
-}
-
-std::string rheology_json(const Rheology& r) {
-  auto est = [](const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error).str(); };
-  return Json()
-      .text("source", r.source)
-      .number("inertial_number", r.inertial_number)
-      .number("measured_inertial_number", r.measured_inertial_number)
-      .number("cohesion_number", r.cohesion_number)
-      .number("steady_from_strain", r.steady_strain)
-      .number("samples", double(r.samples))
-      .number("steady_samples", double(r.steady_samples))
-      .raw("solid_fraction", est(r.solid_fraction))
-      .raw("sigma_yy", est(r.pressure))
-      .raw("shear_stress", est(r.shear_stress))
-      .raw("effective_friction", est(r.friction))
-      .raw("coordination", est(r.coordination))
-      .boolean("steady", r.steady)
-      .text("verdict", r.verdict)
-      .str();
-}
 
 }  // namespace
 
 int rheology(int argc, char** argv) {
   po::options_description options("options");
   std::string input;
-  options.add_options()("input", po::value(&input)->required(), "archive or stream")("json", "print JSON");
+  options.add_options()("input", po::value(&input)->required(), "archive or stream")(
+      "no-profile", "skip the flow profile (the run's state is then 'unknown')")("json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
   if (!parse(argc, argv, "gs-analyze rheology RUN [--json]\n\nSteady-state averages with "
                          "block-average error bars of nu, sigma_yy, S = -sigma_xy, mu* = S/P, z "
-                         "and the measured I.", options, positional, vm))
+                         "and the measured I; the flow state over the steady frames (homogeneous, "
+                         "localised or fractured: gs-analyze profile).", options, positional, vm))
     return exit_ok;
-  const Rheology r = rheology_of(input);
+  const Rheology r = measure_rheology(input, !vm.count("no-profile"));
   if (vm.count("json")) {
     std::cout << rheology_json(r) << "\n";
     return exit_ok;
@@ -236,7 +84,8 @@ int rheology(int argc, char** argv) {
   row("S = -sigma_xy", r.shear_stress);
   row("mu*", r.friction);
   row("z", r.coordination);
-  std::cout << "verdict           " << r.verdict << "\n";
+  std::cout << "verdict           " << r.verdict << "\n"
+            << "flow              " << (r.flow_verdict.empty() ? r.flow_state : r.flow_verdict) << "\n";
   return exit_ok;
 }
 
@@ -250,12 +99,13 @@ int laws(int argc, char** argv) {
   positional.add("input", -1);
   po::variables_map vm;
   if (!parse(argc, argv, "gs-analyze laws RUN... [--json]\n\nFits nu = nu_max - a I and "
-                         "mu* = mu*_min + b I for each eta across runs (weighted by the error bars).",
+                         "mu* = mu*_min + b I for each eta across runs (weighted by the error bars), over the "
+                         "runs that are steady and homogeneous; the others are listed with their state.",
              options, positional, vm))
     return exit_ok;
   std::map<double, std::vector<Rheology>> by_eta;
   for (const auto& in : inputs) {
-    Rheology r = rheology_of(in);
+    Rheology r = measure_rheology(in);
     by_eta[r.cohesion_number].push_back(std::move(r));
   }
   std::ostringstream table;
@@ -265,8 +115,10 @@ int laws(int argc, char** argv) {
     std::vector<double> I, nu, nu_err, mu, mu_err;
     std::string excluded;
     for (const auto& r : runs) {
-      if (!r.steady) {
-        excluded += " " + r.source + " (" + r.verdict + ")";
+      if (!r.law_point()) {
+        // Reported with its numbers: a localised or fractured flow is a result, not noise.
+        excluded += " " + r.source + " (" + (r.steady ? r.flow_verdict : r.verdict) + "; nu " +
+                    brief(r.solid_fraction.mean) + ", mu* " + brief(r.friction.mean) + ")";
         continue;
       }
       I.push_back(r.measured_inertial_number);

@@ -12,5 +12,7 @@ int laws(int argc, char** argv);
 int tessellate(int argc, char** argv);
 int correlate(int argc, char** argv);
 int persistence(int argc, char** argv);
+int clusters(int argc, char** argv);
+int profile(int argc, char** argv);
 
 }  // namespace gs::analyze

@@ -25,6 +25,8 @@ constexpr Command commands[] = {
     {"tessellate", gs::analyze::tessellate, "radical tessellation: cell areas and local nu_i"},
     {"correlate", gs::analyze::correlate, "autocorrelation F(R) of the nu field and L_c"},
     {"persistence", gs::analyze::persistence, "contact persistence P(D) and D_p"},
+    {"clusters", gs::analyze::clusters, "clusters of the contact network and voids, percolation, lifetimes"},
+    {"profile", gs::analyze::profile, "profiles across the cell and the flow state (homogeneous, band, fracture)"},
 };
 
 void usage(std::ostream& out) {

@@ -6,6 +6,11 @@ add_library(gs_analysis STATIC
   analyze/persistence.cpp
   analyze/correlation.cpp
   analyze/analysis_commands.cpp
+  analyze/rheology.cpp
+  analyze/periodic_components.cpp
+  analyze/clusters.cpp
+  analyze/profile.cpp
+  analyze/structure_commands.cpp
 )
 target_include_directories(gs_analysis PUBLIC analyze)
 target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX)

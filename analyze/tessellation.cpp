@@ -179,6 +179,22 @@ double RadicalTessellation::attempt(const Frame& frame, double margin) {
   return needed;
 }
 
+std::vector<RadicalTessellation::Neighbour> RadicalTessellation::neighbours(const Frame& frame) const {
+  const Regular& rt = m_impl->triangulation;
+  std::vector<Neighbour> out;
+  out.reserve(3 * frame.size());
+  for (auto e = rt.finite_edges_begin(); e != rt.finite_edges_end(); ++e) {
+    auto u = e->first->vertex(Regular::cw(e->second));
+    auto v = e->first->vertex(Regular::ccw(e->second));
+    if (u->info() & image_flag) std::swap(u, v);
+    if (u->info() & image_flag) continue;  // both ends are copies: outside the primary cell
+    const std::uint32_t j = v->info() & ~image_flag;
+    const Vec2 at{v->point().point().x(), v->point().point().y()};
+    out.push_back({u->info(), j, frame.box.shift_between(frame.position[j], at)});
+  }
+  return out;
+}
+
 std::size_t RadicalTessellation::locate(Vec2 r) const {
   // Greedy descent of the power distance over the regular triangulation, from the last answer.
   // It reaches the minimum: a power cell is the intersection of the half-planes of its

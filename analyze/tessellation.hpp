@@ -49,6 +49,13 @@ void for_each_copy(const Frame& frame, double margin, Visit&& visit) {
 /// and solid fraction 0, and is counted in hidden_count().
 class RadicalTessellation {
  public:
+  /// Two grains whose power cells share an edge: the cell of `first` borders the cell of the
+  /// image of `second` translated by `shift` (Box::lattice_vector).
+  struct Neighbour {
+    std::uint32_t first, second;
+    ImageShift shift;
+  };
+
   /// margin 0 (the default) is automatic: it starts from the previous frame's margin (1.5 d at
   /// first) and widens to what the unverified cells need. A given
   /// margin > 0 is used as is, and a cell it cannot verify is an error. Throws UsageError for a
@@ -71,6 +78,10 @@ class RadicalTessellation {
   double used_margin() const { return m_used_margin; }
   /// Relative error of Σ A_i against L H.
   double area_error() const { return m_area_error; }
+  /// The cell adjacencies of the last compute() on `frame`: every edge of the regular
+  /// triangulation with a grain of the primary cell at one end (an adjacency across the cell's
+  /// boundary appears once from each side, with opposite shifts).
+  std::vector<Neighbour> neighbours(const Frame& frame) const;
   /// Index of the grain whose power cell contains r (r in the primary cell).
   std::size_t locate(Vec2 r) const;
 

@@ -78,6 +78,20 @@ Vec2 Box::minimum_image(Vec2 dr, int& image_row) const {
   return dr;
 }
 
+ImageShift Box::minimum_image_shift(Vec2 dr) const {
+  // The same steps as minimum_image: first rows of b, then columns of a.
+  const double ny = std::nearbyint(dr.y / m_height);
+  const double x = dr.x - ny * m_offset;
+  const double nx = std::nearbyint(x / m_length);
+  return {-static_cast<int>(nx), -static_cast<int>(ny)};
+}
+
+ImageShift Box::shift_between(Vec2 from, Vec2 image) const {
+  const double row = std::nearbyint((image.y - from.y) / m_height);
+  const double col = std::nearbyint((image.x - from.x - row * m_offset) / m_length);
+  return {static_cast<int>(col), static_cast<int>(row)};
+}
+
 Vec2 Box::to_fractional(Vec2 r) const {
   const double sy = r.y / m_height;
   return {(r.x - m_offset * sy) / m_length, sy};

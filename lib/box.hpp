@@ -14,6 +14,15 @@ struct Crossings {
   friend constexpr bool operator==(Crossings a, Crossings b) { return a.x == b.x && a.y == b.y; }
 };
 
+/// A lattice translation col a + row b of the Lees–Edwards lattice (a = (L, 0), b = (δ, H)).
+struct ImageShift {
+  int col = 0;
+  int row = 0;
+  friend constexpr bool operator==(ImageShift p, ImageShift q) { return p.col == q.col && p.row == q.row; }
+  friend constexpr ImageShift operator+(ImageShift p, ImageShift q) { return {p.col + q.col, p.row + q.row}; }
+  friend constexpr ImageShift operator-(ImageShift p, ImageShift q) { return {p.col - q.col, p.row - q.row}; }
+};
+
 /// Cell of length L (x, fixed) and height H (y, breathing) with Lees–Edwards offset δ.
 ///
 /// Conventions (docs/notation.md):
@@ -66,6 +75,17 @@ class Box {
     else if (dr.x < -0.5 * m_length) dr.x += m_length;
     return dr;
   }
+
+  /// The lattice translation t with dr + t the minimum image of dr (the one minimum_image
+  /// applies): the image of the point r_i + dr that lies nearest r_i is r_i + dr + t.
+  ImageShift minimum_image_shift(Vec2 dr) const;
+  /// col a + row b.
+  Vec2 lattice_vector(ImageShift t) const {
+    return {t.col * m_length + t.row * m_offset, t.row * m_height};
+  }
+  /// The lattice translation that takes `from` to `image` (image − from = col a + row b, to
+  /// round-off); for an image copy of a point made with lattice_vector.
+  ImageShift shift_between(Vec2 from, Vec2 image) const;
 
   Vec2 to_fractional(Vec2 r) const;
   Vec2 from_fractional(Vec2 s) const;

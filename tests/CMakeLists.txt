@@ -28,6 +28,7 @@ set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 600
 set(GS_TEST_LIBS gs_analysis)
 gs_test(test_tessellation unit test_tessellation.cpp)
 gs_test(test_analysis unit test_analysis.cpp)
+gs_test(test_structure unit test_structure.cpp)
 
 # Benchmarks print their figures; they are not tests (docs/performance.md).
 find_package(benchmark QUIET)

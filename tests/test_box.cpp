@@ -6,6 +6,7 @@
 #include "error.hpp"
 
 using gs::Box;
+using gs::ImageShift;
 using gs::Vec2;
 
 TEST(Box, RejectsNonPositiveOrNanEdges) {
@@ -111,4 +112,20 @@ TEST(Box, FractionalCoordinatesRoundTrip) {
   EXPECT_NEAR(sb.x, 0.0, 1e-15);
   EXPECT_NEAR(sb.y, 1.0, 1e-15);
   EXPECT_DOUBLE_EQ(box.area(), 70.0);
+}
+
+TEST(Box, MinimumImageShiftIsTheLatticeVectorThatMinimumImageAdds) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  const Box box(7.0, 5.0, 2.9);
+  for (int k = 0; k < 1000; ++k) {
+    const Vec2 dr{u(rng), u(rng)};
+    const Vec2 image = dr + box.lattice_vector(box.minimum_image_shift(dr));
+    const Vec2 expected = box.minimum_image(dr);
+    EXPECT_NEAR(image.x, expected.x, 1e-12);
+    EXPECT_NEAR(image.y, expected.y, 1e-12);
+    // And shift_between recovers a translation from the copy it made.
+    const ImageShift t{static_cast<int>(k % 7) - 3, static_cast<int>(k % 5) - 2};
+    EXPECT_EQ(box.shift_between(dr, dr + box.lattice_vector(t)), t);
+  }
 }

@@ -1,8 +1,13 @@
-# The paper's grid (Rognon et al., Figs. 2-4). N and strain: see data/workflow/README.md.
+# The paper's grid (Rognon et al., Figs. 2-4) extended to strong cohesion, where our model's
+# cohesive transition lies (docs/validation.md). N and strain: see data/workflow/README.md.
 inertial_numbers: [0.025, 0.05, 0.1, 0.2, 0.3]
-cohesion_numbers: [0, 0.2, 0.5, 1, 1.5, 2, 3]
+cohesion_numbers: [0, 0.2, 0.5, 1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50, 100]
 grains: 2000
 strain: 40
+# Runs at eta >= long_strain_from go to long_strain: clusters live longer than the shear time
+# and the transient of the cell height grows with eta.
+long_strain_from: 5
+long_strain: 80
 frame_every: 0.1
 seed: 1
 threads: 1

@@ -1,0 +1,137 @@
+#include "rheology.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "archive.hpp"
+#include "error.hpp"
+#include "json.hpp"
+#include "options.hpp"
+#include "profile.hpp"
+#include "trajectory.hpp"
+
+namespace gs::analyze {
+
+double numeric_parameter(const Parameters& p, const std::string& key, double fallback) {
+  const auto it = p.find(key);
+  if (it == p.end()) return fallback;
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    return fallback;
+  }
+}
+
+double shear_rate_of(const Parameters& p) {
+  const double rate = numeric_parameter(p, "inertial_number", NAN);
+  return rate > 0 && std::isfinite(rate) ? rate : NAN;
+}
+
+Rheology measure_rheology(const std::string& path, bool profile) {
+  auto reader = open_reader(path);
+  std::vector<Observables> o;
+  if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
+    o = archive->observables();  // an archive keeps them apart: no frame needs decoding
+  } else {
+    while (auto r = reader->next())
+      if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
+    report_tail(*reader);
+  }
+  Rheology r;
+  r.source = reader->source();
+  if (o.size() < 16)
+    throw InputError(r.source + ": only " + std::to_string(o.size()) +
+                     " observable samples; rheology needs at least 16");
+  r.samples = o.size();
+  r.inertial_number = numeric_parameter(reader->parameters(), "inertial_number", NAN);
+  r.cohesion_number = numeric_parameter(reader->parameters(), "cohesion_number", NAN);
+  std::vector<double> nu, p;
+  for (const auto& s : o) {
+    nu.push_back(s.solid_fraction);
+    p.push_back(s.pressure);
+  }
+  // The steady state begins once both ν and σ_yy have stopped drifting.
+  const std::size_t start = std::max(steady_state_start(nu), steady_state_start(p));
+  r.steady_strain = o[start].strain;
+  std::vector<double> sn, sp, ss, sm, sz;
+  for (std::size_t k = start; k < o.size(); ++k) {
+    sn.push_back(o[k].solid_fraction);
+    sp.push_back(o[k].pressure);
+    ss.push_back(-o[k].stress[1]);  // S = −σ_xy (docs/notation.md)
+    sm.push_back(0.0);
+    sz.push_back(o[k].coordination);
+  }
+  r.steady_samples = sn.size();
+  r.solid_fraction = block_average(sn);
+  r.pressure = block_average(sp);
+  r.shear_stress = block_average(ss);
+  // μ* = ⟨S⟩/⟨P⟩, a ratio of means: the mean of S/P is biased where P fluctuates. Its error
+  // comes from blocking the linearised series S − μ* P (delta method).
+  const double mu = r.shear_stress.mean / r.pressure.mean;
+  for (std::size_t k = 0; k < sm.size(); ++k) sm[k] = (ss[k] - mu * sp[k]) / r.pressure.mean;
+  r.friction = block_average(sm);
+  r.friction.mean = mu;
+  r.coordination = block_average(sz);
+  // Measured I uses the mean pressure actually reached: I = γ̇ sqrt(m / ⟨σ_yy⟩).
+  r.measured_inertial_number = r.inertial_number / std::sqrt(r.pressure.mean);
+  const double span = o.back().strain - r.steady_strain;
+  if (r.steady_samples < 64 || span < 0.25 * (o.back().strain - o.front().strain)) {
+    r.verdict = "not steady: only " + std::to_string(r.steady_samples) + " samples over strain " +
+                brief(span) + " after the transient; run longer";
+  } else if (std::abs(r.pressure.mean - 1.0) > 3.0 * r.pressure.error + 0.02) {
+    r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
+                brief(r.pressure.error);
+  } else if (r.pressure.error > 0.1) {
+    // An oscillating cell height gives a mean near P with an error bar so wide that it cannot
+    // tell (g_P too small for the stiffness): not a controlled pressure either.
+    r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
+                brief(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell; " +
+                "raise --pressure-damping)";
+  } else {
+    r.steady = true;
+    r.verdict = "steady";
+  }
+  const double rate = shear_rate_of(reader->parameters());
+  if (profile && std::isfinite(rate)) {
+    FlowProfile flow(rate, FlowProfile::Options{});
+    auto frames = open_reader(path);
+    while (auto record = frames->next())
+      if (const auto* f = std::get_if<Frame>(&*record); f && f->strain >= r.steady_strain) flow.add(*f);
+    if (flow.frames() >= 2) {
+      flow.finish();
+      r.flow_state = flow.state();
+      r.flow_verdict = flow.verdict();
+      r.localisation = flow.localisation();
+      r.loosest_ratio = flow.loosest_ratio();
+    }
+  }
+  return r;
+}
+
+std::string rheology_json(const Rheology& r) {
+  auto est = [](const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error).str(); };
+  return Json()
+      .text("source", r.source)
+      .number("inertial_number", r.inertial_number)
+      .number("measured_inertial_number", r.measured_inertial_number)
+      .number("cohesion_number", r.cohesion_number)
+      .number("steady_from_strain", r.steady_strain)
+      .number("samples", double(r.samples))
+      .number("steady_samples", double(r.steady_samples))
+      .raw("solid_fraction", est(r.solid_fraction))
+      .raw("sigma_yy", est(r.pressure))
+      .raw("shear_stress", est(r.shear_stress))
+      .raw("effective_friction", est(r.friction))
+      .raw("coordination", est(r.coordination))
+      .boolean("steady", r.steady)
+      .text("verdict", r.verdict)
+      .text("flow_state", r.flow_state)
+      .text("flow_verdict", r.flow_verdict)
+      .number("localisation", r.localisation)
+      .number("loosest_ratio", r.loosest_ratio)
+      .boolean("law_point", r.law_point())
+      .str();
+}
+
+
+}  // namespace gs::analyze

@@ -1,0 +1,49 @@
+// Steady-state rheology of one run (Rognon et al. §3): ν, σ_yy, S, μ*, z with block-average
+// error bars, the steady state's start, and whether the flow is homogeneous (FlowProfile).
+#pragma once
+
+#include <string>
+
+#include "frame.hpp"
+#include "statistics.hpp"
+
+namespace gs::analyze {
+
+/// The steady state begins once both ν and σ_yy have stopped drifting (MSER on each,
+/// statistics.hpp); it is steady when at least 64 samples over a quarter of the run follow and
+/// ⟨σ_yy⟩ is P within its error bar (3 σ + 0.02 P, and an error bar below 0.1 P).
+///
+/// A steady run is a point of the constitutive law only when its flow is homogeneous too:
+/// `flow_state` is the state of FlowProfile over the steady frames ("homogeneous",
+/// "localised" or "fractured"), or "unknown" when the profile was not asked for or the run has
+/// no frames.
+struct Rheology {
+  std::string source;
+  double inertial_number = NAN, cohesion_number = NAN, measured_inertial_number = NAN;
+  double steady_strain = 0.0;
+  std::size_t samples = 0, steady_samples = 0;
+  Estimate solid_fraction, pressure, shear_stress, friction, coordination;
+  bool steady = false;
+  std::string verdict;
+  std::string flow_state = "unknown";
+  std::string flow_verdict;
+  double localisation = NAN, loosest_ratio = NAN;
+
+  /// Steady, and homogeneous (or of unknown profile): a point of the laws.
+  bool law_point() const { return steady && (flow_state == "homogeneous" || flow_state == "unknown"); }
+};
+
+/// Reads the observables of the run at `path`; with `profile`, also its frames from the steady
+/// state on, for the flow state. Throws InputError for fewer than 16 samples.
+Rheology measure_rheology(const std::string& path, bool profile = true);
+
+/// The value of a numeric run parameter, or fallback when it is absent or not a number.
+double numeric_parameter(const Parameters& p, const std::string& key, double fallback);
+
+/// γ̇ of a run in reduced units (docs/notation.md: γ̇ = I sqrt(P/m) with m = P = 1), from its
+/// /parameters; NaN when they do not give it.
+double shear_rate_of(const Parameters& p);
+
+std::string rheology_json(const Rheology& r);
+
+}  // namespace gs::analyze

@@ -1,0 +1,311 @@
+// gs-analyze clusters and profile: the structure of a flow (docs/structure.md).
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+#include "cli.hpp"
+#include "clusters.hpp"
+#include "commands.hpp"
+#include "error.hpp"
+#include "json.hpp"
+#include "options.hpp"
+#include "profile.hpp"
+#include "rheology.hpp"
+#include "statistics.hpp"
+#include "tessellation.hpp"
+#include "trajectory.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+std::string estimate_json(const std::vector<double>& series) {
+  const Estimate e = block_average(series);
+  return Json().number("mean", e.mean).number("error", e.error).str();
+}
+
+double fraction_true(const std::vector<bool>& flags) {
+  if (flags.empty()) return NAN;
+  return double(std::count(flags.begin(), flags.end(), true)) / double(flags.size());
+}
+
+/// The first strain of the analysis: the option when given, else the steady state that
+/// `rheology` detects (a stream on stdin cannot be read twice: from its start).
+double start_strain(const std::string& input, const po::variables_map& vm, double given) {
+  if (vm.count("from-strain")) {
+    if (!std::isfinite(given)) throw UsageError("--from-strain must be finite; got " + show(given));
+    return given;
+  }
+  if (input == "-") return -INFINITY;
+  return measure_rheology(input, false).steady_strain;
+}
+
+/// Histogram of positive values on bins whose edges grow by a factor 2 from `first`.
+void log_histogram(const std::vector<double>& values, double first, double per,
+                   std::vector<double>& edges, std::vector<double>& counts) {
+  edges = {first};
+  counts.clear();
+  const double top = values.empty() ? first : *std::max_element(values.begin(), values.end());
+  while (edges.back() <= top) edges.push_back(2 * edges.back());
+  if (edges.size() < 2) edges.push_back(2 * first);
+  counts.assign(edges.size() - 1, 0.0);
+  for (double v : values) {
+    if (v < first) continue;
+    const auto k = std::upper_bound(edges.begin(), edges.end(), v) - edges.begin() - 1;
+    counts[std::min<std::size_t>(k, counts.size() - 1)] += 1.0 / per;
+  }
+}
+
+}  // namespace
+
+int clusters(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input, rule_name = "contact";
+  double duration = 1.0, threshold = 0.5, from_strain = 0.0, margin = 0.0;
+  std::size_t tracked = 10;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "bond", po::value(&rule_name)->default_value("contact"),
+      "bond rule: contact (every contact), tensile (f_n < 0) or lasting (present over --duration)")(
+      "duration", po::value(&duration)->default_value(1.0), "strain a contact must last to bond (--bond lasting)")(
+      "tracked-size", po::value(&tracked)->default_value(10), "smallest cluster whose lifetime is followed, in grains")(
+      "void-threshold", po::value(&threshold)->default_value(0.5), "a void cell has local nu_i below this")(
+      "no-voids", "skip the voids (no tessellation)")(
+      "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")(
+      "from-strain", po::value(&from_strain),
+      "use only frames at this strain or later (default: the steady state rheology detects)")(
+      "labels", "add the last frame's cluster and void of every grain to the JSON")(
+      "json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze clusters RUN [--bond contact|tensile|lasting] [--json]\n\n"
+                         "Clusters as connected components of the contact network and voids as "
+                         "connected regions of loose power cells, per frame and averaged: size "
+                         "distribution, mass-weighted mean size, largest cluster, percolation "
+                         "through the Lees-Edwards cell in x and y, cluster lifetimes; void "
+                         "fraction, void areas, void layers spanning the cell.",
+             options, positional, vm))
+    return exit_ok;
+  const BondRule rule = parse_bond_rule(rule_name);
+  const double start = start_strain(input, vm, from_strain);
+  const bool voids = !vm.count("no-voids");
+  ContactClusters clusters(rule, duration, tracked);
+  VoidRegions regions(threshold);
+  RadicalTessellation tessellation(margin);
+  auto reader = open_reader(input);
+  while (auto record = reader->next()) {
+    const auto* frame = std::get_if<Frame>(&*record);
+    if (!frame || frame->strain < start) continue;
+    clusters.add(*frame);
+    if (voids) {
+      tessellation.compute(*frame);
+      regions.add(*frame, tessellation);
+    }
+  }
+  report_tail(*reader);
+  clusters.finish();
+  const auto& frames = clusters.frames();
+  if (frames.empty()) throw InputError(reader->source() + ": no frame at strain >= " + show(start));
+  std::vector<double> size, largest, spanning, count;
+  std::vector<bool> px, py;
+  for (const auto& f : frames) {
+    size.push_back(f.mass_weighted_size);
+    largest.push_back(f.largest_fraction);
+    spanning.push_back(f.percolating_fraction);
+    count.push_back(double(f.clusters));
+    px.push_back(f.percolates_x);
+    py.push_back(f.percolates_y);
+  }
+  const double per = double(frames.size());
+  std::vector<double> sizes, per_frame;
+  const auto& histogram = clusters.size_histogram();
+  for (std::size_t s = 1; s < histogram.size(); ++s)
+    if (histogram[s] > 0) {
+      sizes.push_back(double(s));
+      per_frame.push_back(histogram[s] / per);
+    }
+  const auto& life = clusters.lifetimes();
+  const std::string lifetime =
+      Json()
+          .number("tracked_size", double(tracked))
+          .number("completed", double(life.completed))
+          .number("censored", double(life.censored))
+          .number("mean", life.mean)
+          .number("size_weighted_mean", life.size_weighted_mean)
+          .number("longest", life.longest)
+          .number("survival_per_frame", life.survival_per_frame)
+          .number("frame_interval", frames.size() > 1 ? (frames.back().strain - frames.front().strain) / (per - 1) : NAN)
+          .str();
+  Json out;
+  out.text("source", reader->source())
+      .text("bond_rule", bond_rule_name(rule))
+      .number("duration", rule == BondRule::lasting ? duration : NAN)
+      .number("from_strain", frames.front().strain)
+      .number("to_strain", frames.back().strain)
+      .number("frames", per)
+      .raw("mass_weighted_size", estimate_json(size))
+      .raw("largest_fraction", estimate_json(largest))
+      .raw("clusters_per_frame", estimate_json(count))
+      .raw("percolating_mass_fraction", estimate_json(spanning))
+      .number("percolates_x", fraction_true(px))
+      .number("percolates_y", fraction_true(py))
+      .raw("size_distribution", Json().array("size", sizes).array("clusters_per_frame", per_frame).str())
+      .raw("lifetime", lifetime)
+      .array("strain", [&] { std::vector<double> v; for (const auto& f : frames) v.push_back(f.strain); return v; }())
+      .array("largest_fraction_per_frame", largest)
+      .array("mass_weighted_size_per_frame", size);
+  std::vector<double> void_fraction, void_largest, void_count;
+  std::vector<bool> vx, vy;
+  std::vector<double> edges, counts;
+  if (voids) {
+    for (const auto& f : regions.frames()) {
+      void_fraction.push_back(f.void_fraction);
+      void_largest.push_back(f.largest_area);
+      void_count.push_back(double(f.voids));
+      vx.push_back(f.spans_x);
+      vy.push_back(f.spans_y);
+    }
+    log_histogram(regions.areas(), 0.125, per, edges, counts);
+    out.raw("voids", Json()
+                         .number("threshold", threshold)
+                         .raw("void_fraction", estimate_json(void_fraction))
+                         .raw("largest_area", estimate_json(void_largest))
+                         .raw("voids_per_frame", estimate_json(void_count))
+                         .number("spans_x", fraction_true(vx))
+                         .number("spans_y", fraction_true(vy))
+                         .raw("area_distribution", Json().array("edges", edges).array("voids_per_frame", counts).str())
+                         .array("void_fraction_per_frame", void_fraction)
+                         .str());
+  }
+  if (vm.count("labels")) {
+    auto as_doubles = [](const std::vector<std::uint32_t>& v) {
+      std::vector<double> d;
+      for (auto x : v) d.push_back(x == UINT32_MAX ? -1.0 : double(x));
+      return d;
+    };
+    std::vector<double> spans;
+    for (auto l : clusters.labels()) {
+      const auto& c = clusters.components()[l];
+      spans.push_back(c.spans_x || c.spans_y ? 1.0 : 0.0);
+    }
+    Json last;
+    last.number("strain", frames.back().strain).array("cluster", as_doubles(clusters.labels()))
+        .array("cluster_spans", spans);
+    if (voids) last.array("void", as_doubles(regions.labels()));
+    out.raw("last_frame", last.str());
+  }
+  if (vm.count("json")) {
+    std::cout << out.str() << "\n";
+    return exit_ok;
+  }
+  const Estimate s = block_average(size), l = block_average(largest);
+  std::cout << std::setprecision(5) << "source                 " << reader->source() << "\n"
+            << "bond rule              " << bond_rule_name(rule) << "\n"
+            << "frames                 " << frames.size() << " (strain " << frames.front().strain
+            << " .. " << frames.back().strain << ")\n"
+            << "mass-weighted size     " << s.mean << " ± " << s.error << " grains\n"
+            << "largest cluster        " << l.mean << " ± " << l.error << " of N\n"
+            << "percolates in x / y    " << fraction_true(px) << " / " << fraction_true(py)
+            << " of the frames\n"
+            << "lifetime (>= " << tracked << " grains) " << life.mean << " strain mean, "
+            << life.size_weighted_mean << " size-weighted (" << life.completed << " completed, "
+            << life.censored << " censored)\n";
+  if (voids) {
+    const Estimate v = block_average(void_fraction), a = block_average(void_largest);
+    std::cout << "void fraction          " << v.mean << " ± " << v.error << " (nu_i < " << threshold << ")\n"
+              << "largest void           " << a.mean << " ± " << a.error << " d^2\n"
+              << "void spans x / y       " << fraction_true(vx) << " / " << fraction_true(vy)
+              << " of the frames\n";
+  }
+  return exit_ok;
+}
+
+int profile(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input;
+  double from_strain = 0.0, rate = 0.0;
+  FlowProfile::Options o;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "bins", po::value(&o.bins)->default_value(0), "bins across the cell (0: about 4 d each)")(
+      "window", po::value(&o.window)->default_value(2.0), "strain of each verdict window")(
+      "localised-above", po::value(&o.localised_above)->default_value(0.5),
+      "localisation index (RMS of local/imposed shear rate - 1) of a banded window")(
+      "fractured-below", po::value(&o.fractured_below)->default_value(0.6),
+      "loosest layer's nu over the mean nu of a fractured window")(
+      "shear-rate", po::value(&rate), "imposed shear rate (default: from the run's parameters)")(
+      "from-strain", po::value(&from_strain),
+      "use only frames at this strain or later (default: the steady state rheology detects)")(
+      "json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze profile RUN [--bins B] [--json]\n\nProfiles across the cell "
+                         "(bins of y/H): v_x, nu, sigma_xy, sigma_yy and the local shear rate, and "
+                         "the flow's state: homogeneous, localised (a shear band) or fractured "
+                         "(a loose layer along the whole cell).",
+             options, positional, vm))
+    return exit_ok;
+  const double start = start_strain(input, vm, from_strain);
+  auto reader = open_reader(input);
+  if (!vm.count("shear-rate")) {
+    rate = shear_rate_of(reader->parameters());
+    if (!std::isfinite(rate))
+      throw InputError(reader->source() + ": its parameters give no inertial_number; pass --shear-rate");
+  }
+  FlowProfile flow(rate, o);
+  while (auto record = reader->next()) {
+    const auto* frame = std::get_if<Frame>(&*record);
+    if (frame && frame->strain >= start) flow.add(*frame);
+  }
+  report_tail(*reader);
+  if (flow.frames() == 0) throw InputError(reader->source() + ": no frame at strain >= " + show(start));
+  flow.finish();
+  if (vm.count("json")) {
+    std::vector<double> from, to, lambda, loosest;
+    for (const auto& w : flow.windows()) {
+      from.push_back(w.from_strain);
+      to.push_back(w.to_strain);
+      lambda.push_back(w.localisation);
+      loosest.push_back(w.loosest_ratio);
+    }
+    std::cout << Json()
+                     .text("source", reader->source())
+                     .number("frames", double(flow.frames()))
+                     .number("from_strain", start)
+                     .number("shear_rate", rate)
+                     .number("bins", double(flow.bins()))
+                     .array("s", flow.centres())
+                     .array("v_x", flow.velocity())
+                     .array("solid_fraction", flow.solid_fraction())
+                     .array("sigma_xy", flow.shear_stress())
+                     .array("sigma_yy", flow.normal_stress())
+                     .array("local_shear_rate", flow.shear_rate())
+                     .raw("windows", Json()
+                                         .array("from_strain", from)
+                                         .array("to_strain", to)
+                                         .array("localisation", lambda)
+                                         .array("loosest_ratio", loosest)
+                                         .str())
+                     .number("localisation", flow.localisation())
+                     .number("loosest_ratio", flow.loosest_ratio())
+                     .number("banded_fraction", flow.banded_fraction())
+                     .number("fractured_fraction", flow.fractured_fraction())
+                     .text("state", flow.state())
+                     .text("verdict", flow.verdict())
+                     .str()
+              << "\n";
+    return exit_ok;
+  }
+  std::cout << "# " << reader->source() << ": " << flow.frames() << " frames, " << flow.bins()
+            << " bins\n# " << flow.verdict() << "\n# s v_x/(rate H) nu sigma_xy sigma_yy local_rate/rate\n"
+            << std::setprecision(6);
+  const auto s = flow.centres();
+  for (std::size_t b = 0; b < flow.bins(); ++b)
+    std::cout << s[b] << " " << flow.velocity()[b] << " " << flow.solid_fraction()[b] << " "
+              << flow.shear_stress()[b] << " " << flow.normal_stress()[b] << " "
+              << flow.shear_rate()[b] << "\n";
+  return exit_ok;
+}
+
+}  // namespace gs::analyze
