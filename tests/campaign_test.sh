@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole campaign workflow on a miniature grid (config_mini.yaml): simulate, analyse, reduce,
-# draw Figs. 1-4 from the reduced archive alone. Usage: campaign_test.sh BUILD_DIR
+# draw Figs. 1-6 from the reduced archive alone. Usage: campaign_test.sh BUILD_DIR
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
@@ -8,7 +8,7 @@ trap 'rm -rf "$work"' EXIT
 cp "$root/data/workflow/config_mini.yaml" "$work/"
 GS_BIN=$1 snakemake -s "$root/data/workflow/Snakefile" -d "$work" --configfile "$work/config_mini.yaml" \
   -j 2 -q >"$work/log.txt" 2>&1 || { cat "$work/log.txt"; exit 1; }
-for n in 1 2 3 4; do
+for n in 1 2 3 4 5 6; do
   for ext in png pdf; do
     test -s "$work/mini/figures/fig$n.$ext" || { echo "missing fig$n.$ext"; exit 1; }
   done

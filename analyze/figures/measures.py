@@ -19,3 +19,23 @@ def mean_persistence(d, p):
     the largest lag."""
     d, p = np.asarray(d, dtype=float), np.asarray(p, dtype=float)
     return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(d)))
+
+
+# State of a run in the (I, eta) diagram (docs/structure.md): the flow profile's verdict first,
+# then, for homogeneous flows, whether they are clustered.
+CLUSTERED_CORRELATION_LENGTH = 1.0   # L_c / d above which the nu field is organised in clusters
+CLUSTERED_PERCOLATION = 0.5          # or: mass fraction in lasting clusters that span the cell
+STATES = ("homogeneous", "clustered", "localised", "fractured")
+
+
+def run_state(group):
+    """'homogeneous', 'clustered', 'localised' or 'fractured' for a run of a reduced archive."""
+    state = str(group["profile"].attrs["state"])
+    if state in ("localised", "fractured"):
+        return state
+    correlation = group["correlation"].attrs
+    length = correlation["scale"] if correlation["holds"] else np.nan
+    spanning = group["clusters"].attrs["percolating_mass_fraction"][0]
+    if (np.isfinite(length) and length > CLUSTERED_CORRELATION_LENGTH) or spanning > CLUSTERED_PERCOLATION:
+        return "clustered"
+    return "homogeneous"

@@ -50,6 +50,40 @@ with h5py.File(temporary, "w") as out:
         for key, value in p["persistence_strain"].items():
             g["persistence"].attrs[key] = np.nan if value is None else value
         g.attrs["hidden_grains"] = a["tessellate"]["hidden_grains"]
+        with h5py.File(os.path.join(args.runs, f"{name}.h5"), "r") as run:
+            g.attrs["grains"] = run["particles/disks/radius"].shape[0]
+        for key in ("flow_state", "flow_verdict", "law_point", "localisation", "loosest_ratio"):
+            g.attrs[key] = np.nan if r.get(key) is None else r[key]
+        f = a["profile"]
+        for key in ("s", "v_x", "solid_fraction", "sigma_xy", "sigma_yy", "local_shear_rate"):
+            g[f"profile/{key}"] = np.array(f[key], dtype=float)
+        for key in ("state", "verdict", "localisation", "loosest_ratio", "banded_fraction",
+                    "fractured_fraction", "bins"):
+            g["profile"].attrs[key] = np.nan if f[key] is None else f[key]
+        for part in ("clusters", "tensile"):
+            c = a[part]
+            h = g.create_group(part)
+            h.attrs["bond_rule"] = c["bond_rule"]
+            h.attrs["duration"] = np.nan if c["duration"] is None else c["duration"]
+            for key in ("mass_weighted_size", "largest_fraction", "clusters_per_frame",
+                        "percolating_mass_fraction"):
+                h.attrs[key] = [np.nan if c[key][k] is None else c[key][k] for k in ("mean", "error")]
+            h.attrs["percolates_x"] = c["percolates_x"]
+            h.attrs["percolates_y"] = c["percolates_y"]
+            h["size"] = np.array(c["size_distribution"]["size"], dtype=float)
+            h["clusters_per_frame"] = np.array(c["size_distribution"]["clusters_per_frame"], dtype=float)
+            for key, value in c["lifetime"].items():
+                h["size"].attrs[f"lifetime_{key}"] = np.nan if value is None else value
+            if "voids" in c:
+                v = c["voids"]
+                w = g.create_group("voids")
+                w.attrs["threshold"] = v["threshold"]
+                for key in ("void_fraction", "largest_area", "voids_per_frame"):
+                    w.attrs[key] = [np.nan if v[key][k] is None else v[key][k] for k in ("mean", "error")]
+                w.attrs["spans_x"] = v["spans_x"]
+                w.attrs["spans_y"] = v["spans_y"]
+                w["edges"] = np.array(v["area_distribution"]["edges"], dtype=float)
+                w["voids_per_frame"] = np.array(v["area_distribution"]["voids_per_frame"], dtype=float)
     laws = out.create_group("laws")
     for entry in json.load(open(args.laws)):
         g = laws.create_group(f"eta{entry['cohesion_number']:g}")
@@ -69,6 +103,12 @@ with h5py.File(temporary, "w") as out:
             s["radius"] = d["radius"][:]
             s["local_solid_fraction"] = d["local_solid_fraction/value"][-1]
             s["edges"] = d["box/edges/value"][-1]
+            labels = os.path.join(args.runs, f"{name}.clusters.json")
+            if os.path.exists(labels):
+                last = json.load(open(labels)).get("last_frame", {})
+                for key in ("cluster", "cluster_spans", "void"):
+                    if key in last:
+                        s[key] = np.array(last[key], dtype=np.int64)
             s.attrs["inertial_number"] = float(i)
             s.attrs["cohesion_number"] = float(e)
 os.replace(temporary, args.output)

@@ -12,3 +12,7 @@ reduced: mini/campaign
 figures: mini/figures
 persistence_max_lag: 40   # frames: P(D) up to D = 4 at frame_every 0.1; longer lags reach the noise
 snapshots: ["0.1:0", "0.1:2"]
+# Clusters: grains bonded by contacts that lasted this strain (the shear time); voids: power
+# cells with nu_i below void_threshold (docs/structure.md).
+cluster_duration: 1.0
+void_threshold: 0.5
