@@ -1,4 +1,4 @@
-// The contact law of SPEC §3 as a small evaluator: one pair in, forces out. The pair loop in
+// The contact law (docs/model.md) as a small evaluator: one pair in, forces out. The pair loop in
 // simulation.cpp is the only caller; variants (other laws) would be other evaluators.
 #pragma once
 
@@ -20,7 +20,16 @@ struct PairConstants {
 /// the grains separate. This keeps the restitution of the linear model exact,
 /// e = exp(−ζ π / sqrt(1 − ζ²)), which the tests check; the contact ends when h returns to 0.
 /// The Coulomb limit applies to the accumulated tangential displacement ξ:
-/// k_t |ξ| ≤ μ f_e with f_e = k_n h, so cohesion does not weaken friction (SPEC §3).
+/// k_t |ξ| ≤ μ f_e with f_e = k_n h, so cohesion does not weaken friction (docs/model.md).
+///
+/// Two variants, for the tests of docs/validation.md ("Where the transition lives"), are
+/// policies of the same evaluator, both off by default:
+///  * `coulomb_total` = 1 limits k_t |ξ| by μ max(f_n, 0), f_n the total normal force
+///    (dashpot and cohesion included): a pulled contact slides freely;
+///  * `viscoelastic_floor` = 0 clips the visco-elastic part k_n h + g_n dh/dt at 0, so the
+///    dashpot never pulls; cohesion still does.
+/// The defaults leave every operation's result as it was without them (x + 0 y = x and
+/// max(x, −∞) = x for the finite values that reach them).
 struct ContactLaw {
   double normal_stiffness;      ///< k_n
   double tangential_stiffness;  ///< k_t
@@ -28,6 +37,8 @@ struct ContactLaw {
   /// μ / k_t, kept here: inside the contact branch the compiler may not hoist the division
   /// out of the pair loop (it could trap where the branch is never taken).
   double friction_over_stiffness;
+  double coulomb_total = 0.0;                ///< 0: limit by k_n h; 1: by the total f_n
+  double viscoelastic_floor = -INFINITY;     ///< −∞: the dashpot may pull; 0: it may not
 
   struct Result {
     double normal_force;      ///< f_n, positive = repulsive
@@ -66,10 +77,12 @@ struct ContactLaw {
     const double elastic = normal_stiffness * h;
     const double weight = dashpot_weight(h, dh_dt, dt, touching_before);
     Result r;
-    r.normal_force = elastic + weight * pair.damping * dh_dt - pair.cohesion * root_h;
+    const double viscoelastic = std::max(elastic + weight * pair.damping * dh_dt, viscoelastic_floor);
+    r.normal_force = viscoelastic - pair.cohesion * root_h;
     // Branch-free limit (sticking and sliding contacts mix at random in a dense flow):
-    // |ξ| ≤ μ k_n h / k_t.
-    const double cap = friction_over_stiffness * elastic;
+    // |ξ| ≤ μ k_n h / k_t, or μ max(f_n, 0) / k_t.
+    const double cap = std::max(0.0, friction_over_stiffness *
+                                         (elastic + coulomb_total * (r.normal_force - elastic)));
     xi = std::min(std::max(xi + slip, -cap), cap);
     r.tangential_force = -tangential_stiffness * xi;
     return r;

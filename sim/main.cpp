@@ -58,7 +58,9 @@ po::options_description physics_options(SimParameters& p) {
     ("skin", po::value(&p.skin)->default_value(p.skin), "Verlet-list skin / d")
     ("frame-every", po::value(&p.frame_every)->default_value(p.frame_every), "strain between configurations written")
     ("observe-every", po::value(&p.observe_every)->default_value(p.observe_every), "strain between observable samples")
-    ("checkpoint-every", po::value(&p.checkpoint_every)->default_value(p.checkpoint_every), "strain between checkpoints");
+    ("checkpoint-every", po::value(&p.checkpoint_every)->default_value(p.checkpoint_every), "strain between checkpoints")
+    ("coulomb-limit", po::value(&p.coulomb_limit)->default_value(p.coulomb_limit), "friction limited by the elastic normal force k_n h (elastic) or by the total f_n (total)")
+    ("dashpot-pull", po::value(&p.dashpot_pull)->default_value(p.dashpot_pull), "let the dashpot pull as grains separate (false: k_n h + g_n dh/dt clipped at 0)");
   return o;
 }
 

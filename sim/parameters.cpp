@@ -41,6 +41,8 @@ void SimParameters::validate() const {
   require(observe_every > 0 && std::isfinite(observe_every), "observe-every", observe_every, "> 0");
   require(checkpoint_every > 0 && std::isfinite(checkpoint_every), "checkpoint-every",
           checkpoint_every, "> 0");
+  if (coulomb_limit != "elastic" && coulomb_limit != "total")
+    throw UsageError("--coulomb-limit must be elastic or total; got '" + coulomb_limit + "'");
 }
 
 Parameters SimParameters::to_parameters() const {
@@ -64,6 +66,8 @@ Parameters SimParameters::to_parameters() const {
       {"frame_every", text(frame_every)},
       {"observe_every", text(observe_every)},
       {"checkpoint_every", text(checkpoint_every)},
+      {"coulomb_limit", coulomb_limit},
+      {"dashpot_pull", dashpot_pull ? "yes" : "no"},
   };
 }
 
@@ -96,6 +100,13 @@ SimParameters SimParameters::from_parameters(const Parameters& p) {
   number("frame_every", s.frame_every);
   number("observe_every", s.observe_every);
   number("checkpoint_every", s.checkpoint_every);
+  // The contact-law variants came later: runs without them used the defaults.
+  if (auto it = p.find("coulomb_limit"); it != p.end()) s.coulomb_limit = it->second;
+  if (auto it = p.find("dashpot_pull"); it != p.end()) {
+    if (it->second != "yes" && it->second != "no")
+      throw InputError("parameter dashpot_pull must be yes or no; got '" + it->second + "'");
+    s.dashpot_pull = it->second == "yes";
+  }
   return s;
 }
 

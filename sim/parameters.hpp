@@ -31,6 +31,10 @@ struct SimParameters {
   double frame_every = 0.5;        ///< strain between configurations written
   double observe_every = 0.01;     ///< strain between observable samples
   double checkpoint_every = 1.0;   ///< strain between checkpoints (file output only)
+  /// Contact-law variants (ContactLaw): "elastic" limits friction by k_n h, "total" by the
+  /// total normal force; dashpot_pull false clips k_n h + g_n dh/dt at 0.
+  std::string coulomb_limit = "elastic";
+  bool dashpot_pull = true;
 
   /// Throws UsageError naming the first bad parameter and its value.
   void validate() const;

@@ -84,7 +84,9 @@ void Simulation::initialise_derived() {
                      show(m_scales.stability_limit / m_scales.collision_time) + ")");
   const double tangential = m_parameters.stiffness * m_parameters.stiffness_ratio;
   m_law = {m_parameters.stiffness, tangential, m_parameters.friction,
-           m_parameters.friction / tangential};
+           m_parameters.friction / tangential,
+           m_parameters.coulomb_limit == "total" ? 1.0 : 0.0,
+           m_parameters.dashpot_pull ? -INFINITY : 0.0};
   const double max_radius = *std::max_element(m_radius.begin(), m_radius.end());
   const double reach = 2.0 * max_radius + m_parameters.skin;
   m_reach = reach;

@@ -46,6 +46,11 @@ add_test(NAME validate.pressure_control COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(validate.pressure_control PROPERTIES LABELS validate TIMEOUT 1800)
 
+add_test(NAME validate.cohesive_transition COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_transition.sh
+         $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
+set_tests_properties(validate.cohesive_transition PROPERTIES LABELS validate TIMEOUT 600
+                     ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
 add_test(NAME integration.campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(integration.campaign PROPERTIES LABELS integration TIMEOUT 900
                      ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

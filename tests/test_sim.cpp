@@ -396,3 +396,37 @@ TEST(Simulation, CheckpointResumesBitForBit) {
   EXPECT_EQ(a.frame(), b.frame());
   EXPECT_EQ(a.observe(), b.observe());
 }
+
+TEST(ContactLaw, TotalForceCoulombLimitLetsAPulledContactSlideFreely) {
+  // A cohesive contact near its largest traction: f_n < 0. With the limit on k_n h (default)
+  // it keeps a tangential spring of up to μ k_n h; with the limit on the total force it has
+  // none, and a pressed contact (f_n > 0) is limited by μ f_n.
+  ContactLaw law{1e4, 5e3, 0.4, 0.4 / 5e3};
+  const PairConstants pair{1.0, 200.0};  // cohesion 200 sqrt(h)
+  const double h = 1e-4, root = std::sqrt(h);
+  double xi = 0.0;
+  const auto pulled = law.evaluate(pair, h, root, 0.0, 1.0, 1e-3, true, xi);
+  ASSERT_LT(pulled.normal_force, 0.0);
+  EXPECT_DOUBLE_EQ(-pulled.tangential_force, 0.4 * 1e4 * h);  // capped at μ k_n h
+  law.coulomb_total = 1.0;
+  xi = 0.0;
+  EXPECT_EQ(law.evaluate(pair, h, root, 0.0, 1.0, 1e-3, true, xi).tangential_force, 0.0);
+  xi = 0.0;
+  const auto pressed = law.evaluate(pair, 1e-2, 0.1, 0.0, 1.0, 1e-3, true, xi);
+  ASSERT_GT(pressed.normal_force, 0.0);
+  EXPECT_NEAR(-pressed.tangential_force, 0.4 * pressed.normal_force, 1e-12);
+}
+
+TEST(ContactLaw, WithoutDashpotPullASeparatingContactFeelsOnlyCohesion) {
+  ContactLaw law{1e4, 5e3, 0.4, 0.4 / 5e3};
+  const PairConstants pair{5.0, 100.0};
+  const double h = 1e-3, root = std::sqrt(h), separating = -10.0;  // k_n h = 10, g_n dh/dt = −50
+  double xi = 0.0;
+  const auto pulls = law.evaluate(pair, h, root, separating, 0.0, 1e-6, true, xi);
+  EXPECT_NEAR(pulls.normal_force, 10.0 - 50.0 - 100.0 * root, 1e-9);
+  law.viscoelastic_floor = 0.0;
+  const auto clipped = law.evaluate(pair, h, root, separating, 0.0, 1e-6, true, xi);
+  EXPECT_NEAR(clipped.normal_force, -100.0 * root, 1e-12);
+  // Approaching, the clip changes nothing.
+  EXPECT_NEAR(law.evaluate(pair, h, root, 10.0, 0.0, 1e-6, true, xi).normal_force, 10.0 + 50.0 - 100.0 * root, 1e-12);
+}
