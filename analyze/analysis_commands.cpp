@@ -1,4 +1,4 @@
-// gs-analyze rheology, laws, tessellate, correlate and persistence (SPEC §4).
+// gs-analyze rheology, laws, tessellate, correlate and persistence (docs/structure.md, docs/notation.md).
 #include <algorithm>
 #include <cmath>
 #include <optional>

@@ -1,4 +1,4 @@
-// The HDF5 trajectory archive, laid out as H5MD 1.1 (SPEC §5, docs/trajectory-format.md).
+// The HDF5 trajectory archive, laid out as H5MD 1.1 (docs/trajectory-format.md).
 #pragma once
 
 #include <map>

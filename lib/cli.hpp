@@ -11,7 +11,7 @@ inline constexpr int exit_failure = 1;  ///< bad input data, I/O failure, diverg
 inline constexpr int exit_usage = 2;    ///< malformed command line or parameter
 
 /// Runs body, turning exceptions into one line on stderr ("program: message") and the exit
-/// code of SPEC §6: UsageError and option-parsing errors → 2, everything else → 1.
+/// code of the README: UsageError and option-parsing errors → 2, everything else → 1.
 int run_command(const std::string& program, const std::function<int()>& body);
 
 /// Parses a frame range "A:B" or "A:B:S" (half-open, either end optional, negative counts from

@@ -54,7 +54,7 @@ struct Frame {
   bool operator==(const Frame&) const = default;
 };
 
-/// Instantaneous observables (SPEC §3): σ (row-major xx, xy, yx, yy), P = σ_yy, ν, H, γ, z, E_k.
+/// Instantaneous observables (docs/notation.md): σ (row-major xx, xy, yx, yy), P = σ_yy, ν, H, γ, z, E_k.
 struct Observables {
   std::int64_t step = 0;
   double time = 0.0;

@@ -1,4 +1,4 @@
-// Run parameters of gs-sim (SPEC §3), in reduced units d = m = P = 1.
+// Run parameters of gs-sim (docs/model.md), in reduced units d = m = P = 1.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +8,7 @@
 
 namespace gs::sim {
 
-/// Every parameter of SPEC §3. Defaults follow the paper (Rognon et al.): k_n/P = 1e4, e = 0.1,
+/// Every parameter of the model (docs/model.md). Defaults follow the paper (Rognon et al.): k_n/P = 1e4, e = 0.1,
 /// μ = 0.4, 20 % polydispersity; the cell and control defaults are justified in
 /// docs/accuracy.md and docs/notation.md.
 struct SimParameters {
@@ -24,7 +24,7 @@ struct SimParameters {
   double diameter_min = 0.8;       ///< diameters uniform in [diameter_min, diameter_max] d
   double diameter_max = 1.2;
   double time_step = 0.02;         ///< dt / t_c, t_c the collision time of the lightest pair
-  double pressure_damping = 50.0;  ///< g_P in sqrt(m P) units (SPEC §3: dH/dt = (σ_yy−P)L/g_P)
+  double pressure_damping = 50.0;  ///< g_P in sqrt(m P) units (docs/model.md: dH/dt = (σ_yy−P)L/g_P)
   double aspect_ratio = 1.0;       ///< L / H of the cell at the target solid fraction 0.8
   double initial_solid_fraction = 0.45;  ///< of the random, contact-free start
   double skin = 0.3;               ///< Verlet skin, d

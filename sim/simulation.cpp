@@ -666,7 +666,7 @@ void Simulation::compute_forces() {
 Box Simulation::next_box(double stress_yy, std::int64_t step, double& height_rate) const {
   const double dt = m_scales.dt;
   Box box = m_box;
-  // Pressure control (SPEC §3): the cell expands when over-pressured.
+  // Pressure control (docs/model.md): the cell expands when over-pressured.
   double new_height = box.height();
   height_rate = 0.0;
   if (m_pressure_control && std::isfinite(m_parameters.pressure_damping)) {

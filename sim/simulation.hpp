@@ -1,5 +1,5 @@
 // The gs-sim engine: polydisperse disks in a Lees–Edwards cell at imposed pressure and shear
-// rate (SPEC §3), integrated with velocity Verlet.
+// rate (docs/model.md), integrated with velocity Verlet.
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Command-line contract of SPEC §6: --help everywhere, exit codes 0/1/2, data only on stdout,
+# Command-line contract (README, "Using it"): --help everywhere, exit codes 0/1/2, data only on stdout,
 # pipes, and kill -9 + --resume giving the uninterrupted run's bytes.
 # Usage: cli_test.sh GS_SIM GS_ANALYZE
 set -u
