@@ -93,7 +93,7 @@ int laws(int argc, char** argv) {
   po::options_description options("options");
   std::vector<std::string> inputs;
   double max_chi2 = 4.0;
-  options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs (archives or streams)")(
+  options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs (archives or streams), or their rheology reports (*.json)")(
       "json", "print JSON")("max-chi2", po::value(&max_chi2), "largest reduced chi^2 for a law to hold");
   po::positional_options_description positional;
   positional.add("input", -1);
@@ -105,7 +105,8 @@ int laws(int argc, char** argv) {
     return exit_ok;
   std::map<double, std::vector<Rheology>> by_eta;
   for (const auto& in : inputs) {
-    Rheology r = measure_rheology(in);
+    const bool report = in.size() > 5 && in.compare(in.size() - 5, 5, ".json") == 0;
+    Rheology r = report ? rheology_from_report(in) : measure_rheology(in);
     by_eta[r.cohesion_number].push_back(std::move(r));
   }
   std::ostringstream table;
@@ -147,7 +148,7 @@ int laws(int argc, char** argv) {
                          .text("friction_verdict", verdict(fri))
                          .text("excluded", excluded)
                          .str());
-    table << "eta " << eta << ": " << I.size() << " steady runs\n"
+    table << "eta " << eta << ": " << I.size() << " steady homogeneous runs\n"
           << "  nu  = " << dil.intercept << " ± " << dil.intercept_error << " - (" << -dil.slope
           << " ± " << dil.slope_error << ") I   chi2/dof " << dil.reduced_chi2 << "  " << verdict(dil) << "\n"
           << "  mu* = " << fri.intercept << " ± " << fri.intercept_error << " + (" << fri.slope

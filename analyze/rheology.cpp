@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "archive.hpp"
 #include "error.hpp"
@@ -133,5 +136,59 @@ std::string rheology_json(const Rheology& r) {
       .str();
 }
 
+
+Rheology rheology_from_report(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the rheology report");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not a JSON rheology report (" + e.what() + ")");
+  }
+  auto item = [&](const char* key) -> const nlohmann::json& {
+    if (!j.contains(key)) throw InputError(path + ": the rheology report has no '" + key + "'");
+    return j[key];
+  };
+  // null (a non-finite value written by rheology_json) reads as NaN.
+  auto number = [&](const nlohmann::json& v, const std::string& what) {
+    if (v.is_null()) return double(NAN);
+    if (!v.is_number()) throw InputError(path + ": '" + what + "' is not a number");
+    return v.get<double>();
+  };
+  auto estimate = [&](const char* key) {
+    const auto& v = item(key);
+    Estimate e;
+    if (!v.is_object() || !v.contains("mean") || !v.contains("error"))
+      throw InputError(path + ": '" + key + "' has no mean and error");
+    e.mean = number(v["mean"], std::string(key) + ".mean");
+    e.error = number(v["error"], std::string(key) + ".error");
+    return e;
+  };
+  auto text = [&](const char* key) {
+    const auto& v = item(key);
+    if (!v.is_string()) throw InputError(path + ": '" + key + "' is not text");
+    return v.get<std::string>();
+  };
+  Rheology r;
+  r.source = text("source");
+  r.inertial_number = number(item("inertial_number"), "inertial_number");
+  r.measured_inertial_number = number(item("measured_inertial_number"), "measured_inertial_number");
+  r.cohesion_number = number(item("cohesion_number"), "cohesion_number");
+  r.steady_strain = number(item("steady_from_strain"), "steady_from_strain");
+  r.solid_fraction = estimate("solid_fraction");
+  r.pressure = estimate("sigma_yy");
+  r.shear_stress = estimate("shear_stress");
+  r.friction = estimate("effective_friction");
+  r.coordination = estimate("coordination");
+  if (!item("steady").is_boolean()) throw InputError(path + ": 'steady' is not true or false");
+  r.steady = item("steady").get<bool>();
+  r.verdict = text("verdict");
+  r.flow_state = text("flow_state");
+  r.flow_verdict = text("flow_verdict");
+  r.localisation = number(item("localisation"), "localisation");
+  r.loosest_ratio = number(item("loosest_ratio"), "loosest_ratio");
+  return r;
+}
 
 }  // namespace gs::analyze

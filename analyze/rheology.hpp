@@ -46,4 +46,9 @@ double shear_rate_of(const Parameters& p);
 
 std::string rheology_json(const Rheology& r);
 
+/// A Rheology read back from the JSON that rheology_json wrote (`gs-analyze rheology --json`),
+/// so that `laws` can fit saved reports without reading the runs again. Throws InputError
+/// naming the file and the missing or malformed item.
+Rheology rheology_from_report(const std::string& path);
+
 }  // namespace gs::analyze

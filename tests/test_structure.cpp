@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <random>
 
@@ -10,6 +11,7 @@
 #include "fixtures.hpp"
 #include "periodic_components.hpp"
 #include "profile.hpp"
+#include "rheology.hpp"
 #include "tessellation.hpp"
 
 using namespace gs;
@@ -359,4 +361,49 @@ TEST(Profile, StripsHoldEveryGrainsAreaAndTheBinStressesAverageToTheCellStress) 
   }
   EXPECT_NEAR(sxy, cell_xy / box.area(), 1e-12 * std::abs(cell_yy));
   EXPECT_NEAR(syy, cell_yy / box.area(), 1e-12 * std::abs(cell_yy));
+}
+
+TEST(Rheology, AReportReadsBackAsTheRheologyThatWroteIt) {
+  Rheology r;
+  r.source = "run \"A\".h5";
+  r.inertial_number = 0.1;
+  r.measured_inertial_number = 0.1000000000000000055511151231257827;
+  r.cohesion_number = 20;
+  r.steady_strain = 3.25;
+  r.solid_fraction = {0.61234567890123456, 1.5e-4, 0};
+  r.pressure = {1.0001, 0.02, 0};
+  r.shear_stress = {0.9, 0.03, 0};
+  r.friction = {0.9 / 1.0001, 0.004, 0};
+  r.coordination = {3.1, 0.01, 0};
+  r.steady = true;
+  r.verdict = "steady";
+  r.flow_state = "localised";
+  r.flow_verdict = "localised: index 0.9";
+  r.localisation = 0.9;
+  r.loosest_ratio = NAN;  // written as null
+  test::TempDir dir;
+  const std::string path = dir / "r.json";
+  {
+    std::ofstream out(path);
+    out << rheology_json(r) << "\n";
+  }
+  const Rheology back = rheology_from_report(path);
+  EXPECT_EQ(back.source, r.source);
+  EXPECT_EQ(back.solid_fraction.mean, r.solid_fraction.mean);  // full precision
+  EXPECT_EQ(back.friction.error, r.friction.error);
+  EXPECT_EQ(back.measured_inertial_number, r.measured_inertial_number);
+  EXPECT_EQ(back.flow_state, "localised");
+  EXPECT_FALSE(back.law_point());
+  EXPECT_TRUE(std::isnan(back.loosest_ratio));
+  {
+    std::ofstream out(path);
+    out << "{\"source\": \"x\"}\n";
+  }
+  try {
+    rheology_from_report(path);
+    FAIL() << "a report without its items must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("inertial_number"), std::string::npos) << e.what();
+  }
 }
