@@ -52,6 +52,12 @@ with h5py.File(temporary, "w") as out:
         g.attrs["hidden_grains"] = a["tessellate"]["hidden_grains"]
         with h5py.File(os.path.join(args.runs, f"{name}.h5"), "r") as run:
             g.attrs["grains"] = run["particles/disks/radius"].shape[0]
+            parameters = run["parameters"].attrs
+            g.attrs["stiffness"] = float(parameters.get("stiffness", b"1e4"))
+            # The contact law's variants (docs/model.md); runs from before them had the defaults.
+            g.attrs["law"] = "coulomb_limit {}, dashpot_pull {}".format(
+                parameters.get("coulomb_limit", b"elastic").decode(),
+                parameters.get("dashpot_pull", b"yes").decode())
         for key in ("flow_state", "flow_verdict", "law_point", "localisation", "loosest_ratio"):
             g.attrs[key] = np.nan if r.get(key) is None else r[key]
         f = a["profile"]

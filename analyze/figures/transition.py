@@ -1,0 +1,137 @@
+"""Where the cohesive transition lies (docs/validation.md), from reduced archives.
+
+Usage: transition.py --campaign data/campaign/reduced.h5 [--variants data/transition]
+Prints markdown: per I, the eta_c at which L_c crosses d, at which half the mass is in spanning
+lasting clusters, and at which mu* first exceeds twice its eta = 0 value, each with the W/E of
+docs/model.md at that eta; then, for each run set of data/transition, one row per run.
+"""
+import argparse
+import glob
+import os
+
+import h5py
+import numpy as np
+
+from measures import run_state
+
+
+def work_ratio(eta, stiffness, inertial):
+    """W/E = (16/3) eta^2 (P/k_n) / I^2 (docs/model.md)."""
+    return 16.0 / 3.0 * eta ** 2 / (stiffness * inertial ** 2)
+
+
+def crossing(eta, value, error, level):
+    """The eta at which value first rises through level, interpolated linearly in log eta
+    between the two runs around it, and its range from value -/+ error; NaN if it never does."""
+    eta, value, error = (np.asarray(a, dtype=float) for a in (eta, value, error))
+
+    def first(v):
+        above = np.flatnonzero(v > level)
+        if len(above) == 0:
+            return np.nan
+        k = above[0]
+        if k == 0:
+            return eta[0]
+        x0, x1 = np.log(max(eta[k - 1], 1e-3)), np.log(eta[k])
+        t = (level - v[k - 1]) / (v[k] - v[k - 1])
+        return float(np.exp(x0 + t * (x1 - x0)))
+
+    mid = first(value)
+    low, high = first(value + error), first(value - error)
+    return mid, low, high
+
+
+def fmt_crossing(c, stiffness, inertial):
+    mid, low, high = c
+    if not np.isfinite(mid):
+        return "not reached"
+    lo = low if np.isfinite(low) else mid
+    hi = high if np.isfinite(high) else np.inf
+    span = f"{lo:.3g}–{hi:.3g}" if np.isfinite(hi) else f"≥ {lo:.3g}"
+    return f"{mid:.3g} ({span}); W/E {work_ratio(mid, stiffness, inertial):.3g}"
+
+
+def runs_of(f):
+    return [(g.attrs["inertial_number"], g.attrs["cohesion_number"], g) for g in f["runs"].values()]
+
+
+def correlation_length(g):
+    a = g["correlation"].attrs
+    return (a["scale"], a["scale_error"]) if a["holds"] else (np.nan, np.nan)
+
+
+def campaign(path, stiffness):
+    with h5py.File(path, "r") as f:
+        runs = runs_of(f)
+        inertials = sorted({i for i, _, _ in runs})
+        print("| I | η_c: L_c = d | η_c: half the mass in spanning lasting clusters | η_c: μ* > 2 μ*(η = 0) | first localised or fractured η |")
+        print("|---|---|---|---|---|")
+        for i in inertials:
+            sel = sorted(((e, g) for ii, e, g in runs if ii == i), key=lambda t: t[0])
+            eta = [e for e, _ in sel]
+            lc = np.array([correlation_length(g) for _, g in sel])
+            perc = np.array([g["clusters"].attrs["percolating_mass_fraction"] for _, g in sel])
+            mu = np.array([g.attrs["effective_friction"] for _, g in sel])
+            states = [run_state(g) for _, g in sel]
+            # A rejected L_c fit (not an exponential) is not a crossing.
+            lc_value = np.where(np.isfinite(lc[:, 0]), lc[:, 0], 0.0)
+            lc_error = np.where(np.isfinite(lc[:, 1]), lc[:, 1], 0.0)
+            first_bad = next((e for e, s in zip(eta, states) if s in ("localised", "fractured")), None)
+            print(f"| {i:g} | {fmt_crossing(crossing(eta, lc_value, lc_error, 1.0), stiffness, i)} "
+                  f"| {fmt_crossing(crossing(eta, perc[:, 0], perc[:, 1], 0.5), stiffness, i)} "
+                  f"| {fmt_crossing(crossing(eta, mu[:, 0], mu[:, 1], 2 * mu[0, 0]), stiffness, i)} "
+                  f"| {first_bad if first_bad is not None else 'none'} |")
+        print()
+        print("Per run (I, η): state, ν, μ*, L_c/d, lasting-cluster size/N, spanning mass fraction, "
+              "void fraction, Λ")
+        print()
+        print("| I | η | W/E | state | ν | μ* | L_c / d | size / N | spanning | voids | Λ | D_p |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for i, e, g in sorted(runs, key=lambda t: (t[0], t[1])):
+            row(g, i, e, stiffness)
+
+
+def row(g, i, e, stiffness):
+    nu, mu = g.attrs["solid_fraction"], g.attrs["effective_friction"]
+    lc = correlation_length(g)
+    c = g["clusters"].attrs
+    v = g["voids"].attrs
+    p = g["persistence"].attrs
+    dp = f"{p['scale']:.2f}" if p["holds"] else "—"
+    lc_text = f"{lc[0]:.2f} ± {lc[1]:.2f}" if np.isfinite(lc[0]) else "—"
+    print(f"| {i:g} | {e:g} | {work_ratio(e, stiffness, i):.3g} | {run_state(g)} "
+          f"| {nu[0]:.4f} ± {nu[1]:.4f} | {mu[0]:.3f} ± {mu[1]:.3f} | {lc_text} "
+          f"| {c['mass_weighted_size'][0] / g.attrs['grains']:.3f} | {c['percolating_mass_fraction'][0]:.2f} "
+          f"| {v['void_fraction'][0]:.3f} | {g['profile'].attrs['localisation']:.2f} | {dp} |")
+
+
+def variants(directory):
+    for path in sorted(glob.glob(os.path.join(directory, "*", "reduced.h5"))):
+        name = os.path.basename(os.path.dirname(path))
+        with h5py.File(path, "r") as f:
+            runs = runs_of(f)
+            first = runs[0][2]
+            stiffness = float(first.attrs.get("stiffness", 1e4))
+            print(f"**{name}** (k_n/P = {stiffness:g}{', ' + str(first.attrs['law']) if 'law' in first.attrs else ''})")
+            print()
+            print("| I | η | W/E | state | ν | μ* | L_c / d | size / N | spanning | voids | Λ | D_p |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+            for i, e, g in sorted(runs, key=lambda t: (t[0], t[1])):
+                row(g, i, e, stiffness)
+            print()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--campaign", required=True)
+    parser.add_argument("--variants")
+    parser.add_argument("--stiffness", type=float, default=1e4, help="k_n/P of the campaign")
+    args = parser.parse_args()
+    campaign(args.campaign, args.stiffness)
+    if args.variants:
+        print()
+        variants(args.variants)
+
+
+if __name__ == "__main__":
+    main()
