@@ -24,8 +24,18 @@ with h5py.File(sys.argv[1]) as f:
     assert len(runs) == 6, runs
     for name in runs:
         g = f["runs"][name]
-        assert g["correlation/F"][0] == 1.0, name
+        # F(0) and P(0) are 1 by their normalisation (to round-off of the FFT's sums).
+        assert abs(g["correlation/F"][0] - 1.0) < 1e-12, (name, g["correlation/F"][0])
         assert g["persistence/P"][0] == 1.0, name
+        # Every run carries its flow state and its structure, and the profile averages to the
+        # run's own solid fraction.
+        assert g["profile"].attrs["state"] in ("homogeneous", "localised", "fractured"), name
+        assert 0 < g["clusters"].attrs["mass_weighted_size"][0] <= g.attrs["grains"], name
+        assert 0 <= g["voids"].attrs["void_fraction"][0] < 1, name
+        nu = g["profile/solid_fraction"][:].mean()
+        assert abs(nu - g.attrs["solid_fraction"][0]) < 0.01, (name, nu, g.attrs["solid_fraction"])
     assert len(f["snapshots"]) == 2
+    for s in f["snapshots"].values():
+        assert len(s["cluster"]) == len(s["radius"]), "snapshot without cluster labels"
 print("campaign: 1 passed, 0 failed")
 PY
