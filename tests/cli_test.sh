@@ -36,7 +36,7 @@ expect() {  # expect NAME CONDITION...
 check sim-help 0 "$sim" --help
 expect sim-help-text grep -q -- --inertial-number out.txt
 check analyze-help 0 "$analyze" --help
-for sub in info pack cat export; do
+for sub in info pack cat export clusters profile; do
   check "analyze-$sub-help" 0 "$analyze" "$sub" --help
   expect "analyze-$sub-help-text" grep -q usage out.txt
 done
@@ -104,6 +104,28 @@ expect persistence-fit grep -q '"persistence_strain"' out.txt
 expect pipeline-correlate grep -q '"correlation_length"' pipe.json
 "$sim" -N 100 --strain 0.0002 --frame-every 0.00005 -q -o dilute.gs
 check persistence-no-contacts 1 "$analyze" persistence dilute.gs
+# Structure: clusters and profiles, their JSON, their bad options, a stream on stdin.
+check clusters 0 "$analyze" clusters dense.h5 --bond lasting --duration 0.5 --labels --json
+expect clusters-json /usr/bin/python3 -c "
+import json, sys
+c = json.load(open('out.txt'))
+ok = (c['bond_rule'] == 'lasting' and 1 <= c['mass_weighted_size']['mean'] <= 300
+      and 0 <= c['voids']['void_fraction']['mean'] < 1 and len(c['last_frame']['cluster']) == 300
+      and c['from_strain'] > 0)  # from the detected steady state, not the contact-free start
+sys.exit(0 if ok else 1)"
+check clusters-bad-bond 2 "$analyze" clusters dense.h5 --bond every
+check clusters-bad-threshold 2 "$analyze" clusters dense.h5 --void-threshold 1.5
+check profile 0 "$analyze" profile dense.h5 --bins 5 --json
+expect profile-json /usr/bin/python3 -c "
+import json, sys
+p = json.load(open('out.txt'))
+g = p['local_shear_rate']
+sys.exit(0 if len(g) == 5 and abs(sum(g) / 5 - 1) < 1e-9 and p['state'] in ('homogeneous', 'localised', 'fractured') else 1)"
+"$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" profile - --json >pipe-profile.json
+expect profile-from-stdin grep -q '"state"' pipe-profile.json
+check profile-bad-window 2 "$analyze" profile dense.h5 --window 0
+check rheology-flow 0 "$analyze" rheology dense.h5 --json
+expect rheology-flow-state grep -q '"flow_state": "homogeneous"' out.txt
 check tessellate-empty 1 "$analyze" tessellate empty.h5
 check tessellate-small-margin 1 "$analyze" tessellate dense.h5 --margin 0.01 -o never.h5
 expect tessellate-nothing-half-written test ! -e never.h5

@@ -55,7 +55,7 @@ def power_field(s, nx=320):
     pv = np.tile(nu, len(images))
     # Only copies near the cell can own a grid point of it, and each band of rows only needs
     # the copies near the band (cells are a few d across, voids more: reach grows with them).
-    reach = 6.0
+    reach = 12.0
     near = (px[:, 0] > -reach) & (px[:, 0] < L + reach) & (px[:, 1] > -reach) & (px[:, 1] < H + reach)
     px, pr, pv = px[near], pr[near], pv[near]
     ny = max(60, int(nx * H / L))
