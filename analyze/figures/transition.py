@@ -1,9 +1,12 @@
 """Where the cohesive transition lies (docs/validation.md), from reduced archives.
 
 Usage: transition.py --campaign data/campaign/reduced.h5 [--variants data/transition]
+                     [--figure docs/figures]
 Prints markdown: per I, the eta_c at which L_c crosses d, at which half the mass is in spanning
 lasting clusters, and at which mu* first exceeds twice its eta = 0 value, each with the W/E of
-docs/model.md at that eta; then, for each run set of data/transition, one row per run.
+docs/model.md at that eta; then, for each run set of data/transition, one row per run. With
+--figure, draws Fig. 7: L_c, mu* and the void fraction of every run against eta and against
+W/E, campaign and run sets together.
 """
 import argparse
 import glob
@@ -121,12 +124,65 @@ def variants(directory):
             print()
 
 
+def figure_7(campaign_path, variant_dir, stiffness, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sets = [("campaign, k_n/P = 10⁴", campaign_path, "o")]
+    if variant_dir:
+        markers = {"stiffness_1e3": "v", "stiffness_1e5": "^", "coulomb_total": "s",
+                   "no_dashpot_pull": "D", "reference_1e4": "x"}
+        for path in sorted(glob.glob(os.path.join(variant_dir, "*", "reduced.h5"))):
+            name = os.path.basename(os.path.dirname(path))
+            sets.append((name.replace("_", " "), path, markers.get(name, "P")))
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8))
+    quantities = (("L_c / d", lambda g: correlation_length(g)[0]),
+                  ("μ*", lambda g: g.attrs["effective_friction"][0]),
+                  ("void fraction", lambda g: g["voids"].attrs["void_fraction"][0]))
+    for label, path, marker in sets:
+        with h5py.File(path, "r") as f:
+            # The campaign at I = 0.1 only, beside the run sets (all at I = 0.1).
+            runs = [(i, e, g) for i, e, g in runs_of(f) if abs(i - 0.1) < 1e-9]
+            runs.sort(key=lambda t: t[1])
+            k = [float(g.attrs.get("stiffness", stiffness)) for _, _, g in runs]
+            eta = np.array([e for _, e, _ in runs])
+            ratio = np.array([work_ratio(e, kk, i) for (i, e, _), kk in zip(runs, k)])
+            for column, (name, value) in enumerate(quantities):
+                y = np.array([value(g) for _, _, g in runs], dtype=float)
+                axes[0][column].plot(eta, y, marker=marker, ls="-" if "campaign" in label else "none",
+                                     label=label)
+                axes[1][column].plot(ratio, y, marker=marker, ls="-" if "campaign" in label else "none",
+                                     label=label)
+                axes[0][column].set(ylabel=name)
+                axes[1][column].set(ylabel=name)
+    for ax in axes[0]:
+        ax.set_xscale("symlog", linthresh=1.0, linscale=0.6)
+        ax.set_xlabel("η")
+    for ax in axes[1]:
+        ax.set_xscale("log")
+        ax.set_xlabel("W/E = (16/3) η² (P/k_n) / I²")
+    for ax in axes[:, 0]:
+        ax.axhline(1.0, color="gray", lw=0.8, ls="--")
+    axes[0][0].set_title("(a) against η, I = 0.1")
+    axes[1][0].set_title("(b) against the work of separation over the collision energy")
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    os.makedirs(out, exist_ok=True)
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(out, f"fig7.{ext}"), dpi=150)
+    plt.close(fig)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--campaign", required=True)
     parser.add_argument("--variants")
     parser.add_argument("--stiffness", type=float, default=1e4, help="k_n/P of the campaign")
+    parser.add_argument("--figure", help="directory for Fig. 7")
     args = parser.parse_args()
+    if args.figure:
+        figure_7(args.campaign, args.variants, args.stiffness, args.figure)
     campaign(args.campaign, args.stiffness)
     if args.variants:
         print()
