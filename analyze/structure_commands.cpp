@@ -73,7 +73,7 @@ int clusters(int argc, char** argv) {
       "no-voids", "skip the voids (no tessellation)")(
       "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")(
       "from-strain", po::value(&from_strain),
-      "use only frames at this strain or later (default: the steady state rheology detects)")(
+      "use only frames at this strain or later (default: the steady state rheology detects; a stream on stdin: all)")(
       "labels", "add the last frame's cluster and void of every grain to the JSON")(
       "json", "print JSON");
   po::positional_options_description positional;
@@ -235,7 +235,7 @@ int profile(int argc, char** argv) {
       "loosest layer's nu over the mean nu of a fractured window")(
       "shear-rate", po::value(&rate), "imposed shear rate (default: from the run's parameters)")(
       "from-strain", po::value(&from_strain),
-      "use only frames at this strain or later (default: the steady state rheology detects)")(
+      "use only frames at this strain or later (default: the steady state rheology detects; a stream on stdin: all)")(
       "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);

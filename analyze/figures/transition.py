@@ -102,7 +102,8 @@ def row(g, i, e, stiffness):
     p = g["persistence"].attrs
     dp = f"{p['scale']:.2f}" if p["holds"] else "—"
     lc_text = f"{lc[0]:.2f} ± {lc[1]:.2f}" if np.isfinite(lc[0]) else "—"
-    print(f"| {i:g} | {e:g} | {work_ratio(e, stiffness, i):.3g} | {run_state(g)} "
+    steady = "" if g.attrs["steady"] else " (not steady: " + str(g.attrs["verdict"]).split(":")[0] + ")"
+    print(f"| {i:g} | {e:g} | {work_ratio(e, stiffness, i):.3g} | {run_state(g)}{steady} "
           f"| {nu[0]:.4f} ± {nu[1]:.4f} | {mu[0]:.3f} ± {mu[1]:.3f} | {lc_text} "
           f"| {c['mass_weighted_size'][0] / g.attrs['grains']:.3f} | {c['percolating_mass_fraction'][0]:.2f} "
           f"| {v['void_fraction'][0]:.3f} | {g['profile'].attrs['localisation']:.2f} | {dp} |")
