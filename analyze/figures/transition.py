@@ -3,10 +3,10 @@
 Usage: transition.py --campaign data/campaign/reduced.h5 [--variants data/transition]
                      [--figure docs/figures]
 Prints markdown: per I, the eta_c at which L_c crosses d, at which half the mass is in spanning
-lasting clusters, and at which mu* first exceeds twice its eta = 0 value, each with the W/E of
-docs/model.md at that eta; then, for each run set of data/transition, one row per run. With
+lasting clusters, and at which mu* first exceeds twice its eta = 0 value, each with W/(P d^2) and W/E
+of docs/model.md at that eta; then, for each run set of data/transition, one row per run. With
 --figure, draws Fig. 7: L_c, mu* and the void fraction of every run against eta and against
-W/E, campaign and run sets together.
+W/(P d^2) (at I = 0.1, proportional to W/E), campaign and run sets together.
 """
 import argparse
 import glob
@@ -21,6 +21,11 @@ from measures import run_state
 def work_ratio(eta, stiffness, inertial):
     """W/E = (16/3) eta^2 (P/k_n) / I^2 (docs/model.md)."""
     return 16.0 / 3.0 * eta ** 2 / (stiffness * inertial ** 2)
+
+
+def work_of_separation(eta, stiffness):
+    """W / (P d^2) = (8/3) eta^2 P / k_n, the work to part a resting pair (docs/model.md)."""
+    return 8.0 / 3.0 * eta ** 2 / stiffness
 
 
 def crossing(eta, value, error, level):
@@ -51,7 +56,8 @@ def fmt_crossing(c, stiffness, inertial):
     lo = low if np.isfinite(low) else mid
     hi = high if np.isfinite(high) else np.inf
     span = f"{lo:.3g}–{hi:.3g}" if np.isfinite(hi) else f"≥ {lo:.3g}"
-    return f"{mid:.3g} ({span}); W/E {work_ratio(mid, stiffness, inertial):.3g}"
+    return (f"{mid:.3g} ({span}); W/(P d²) {work_of_separation(mid, stiffness):.3g}, "
+            f"W/E {work_ratio(mid, stiffness, inertial):.3g}")
 
 
 def runs_of(f):
@@ -148,7 +154,7 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
             runs.sort(key=lambda t: t[1])
             k = [float(g.attrs.get("stiffness", stiffness)) for _, _, g in runs]
             eta = np.array([e for _, e, _ in runs])
-            ratio = np.array([work_ratio(e, kk, i) for (i, e, _), kk in zip(runs, k)])
+            ratio = np.array([work_of_separation(e, kk) for (i, e, _), kk in zip(runs, k)])
             for column, (name, value) in enumerate(quantities):
                 y = np.array([value(g) for _, _, g in runs], dtype=float)
                 axes[0][column].plot(eta, y, marker=marker, ls="-" if "campaign" in label else "none",
@@ -162,11 +168,11 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
         ax.set_xlabel("η")
     for ax in axes[1]:
         ax.set_xscale("log")
-        ax.set_xlabel("W/E = (16/3) η² (P/k_n) / I²")
+        ax.set_xlabel("W / (P d²) = (8/3) η² P / k_n")
     for ax in axes[:, 0]:
         ax.axhline(1.0, color="gray", lw=0.8, ls="--")
     axes[0][0].set_title("(a) against η, I = 0.1")
-    axes[1][0].set_title("(b) against the work of separation over the collision energy")
+    axes[1][0].set_title("(b) against the work of separation W")
     axes[0][0].legend(fontsize=7)
     fig.tight_layout()
     os.makedirs(out, exist_ok=True)
