@@ -19,7 +19,7 @@ runs: runs            # raw trajectories (not committed)
 reduced: ../campaign  # the reduced archive, committed under data/campaign
 figures: ../../docs/figures
 persistence_max_lag: 40   # frames: P(D) up to D = 4 at frame_every 0.1; longer lags reach the noise
-snapshots: ["0.1:0", "0.1:2"]
+snapshots: ["0.1:0", "0.1:2", "0.1:20", "0.1:100"]   # Fig. 1: none, the paper's eta = 2, our transition, the largest
 # Clusters: grains bonded by contacts that lasted this strain (the shear time); voids: power
 # cells with nu_i below void_threshold (docs/structure.md).
 cluster_duration: 1.0
