@@ -130,7 +130,7 @@ int laws(int argc, char** argv) {
     }
     const LineFit dil = fit_line(I, nu, nu_err), fri = fit_line(I, mu, mu_err);
     auto verdict = [&](const LineFit& f) {
-      if (f.points < 3) return std::string("fit rejected: fewer than 3 steady runs");
+      if (f.points < 3) return std::string("fit rejected: fewer than 3 steady homogeneous runs");
       if (!(f.reduced_chi2 <= max_chi2))
         return "law fails: reduced chi^2 " + brief(f.reduced_chi2) + " > " + brief(max_chi2);
       return std::string("linear law holds");

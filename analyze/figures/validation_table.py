@@ -19,7 +19,7 @@ def fmt(value, error=None, digits=3):
 
 
 with h5py.File(sys.argv[1], "r") as f:
-    print("| η | ν_max | a | dilatancy verdict | μ*_min | b | friction verdict | steady runs |")
+    print("| η | ν_max | a | dilatancy verdict | μ*_min | b | friction verdict | runs |")
     print("|---|---|---|---|---|---|---|---|")
     for name in sorted(f["laws"], key=lambda n: float(n[3:])):
         g = dict(f["laws"][name].attrs)
