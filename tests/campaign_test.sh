@@ -17,6 +17,10 @@ done
 rm -rf "$work/mini/runs" "$work/mini/figures"
 /usr/bin/python3 "$root/analyze/figures/make_figures.py" "$work/mini/campaign/reduced.h5" "$work/mini/figures"
 test -s "$work/mini/figures/fig4.pdf"
+# The transition's table and Fig. 7 come from the reduced archive too.
+/usr/bin/python3 "$root/analyze/figures/transition.py" --campaign "$work/mini/campaign/reduced.h5" \
+  --figure "$work/mini/figures" >"$work/transition.md"
+grep -q "^| 0.1 |" "$work/transition.md" && test -s "$work/mini/figures/fig7.png"
 /usr/bin/python3 - "$work/mini/campaign/reduced.h5" <<'PY'
 import sys, h5py
 with h5py.File(sys.argv[1]) as f:

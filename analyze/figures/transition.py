@@ -155,12 +155,17 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
             k = [float(g.attrs.get("stiffness", stiffness)) for _, _, g in runs]
             eta = np.array([e for _, e, _ in runs])
             ratio = np.array([work_of_separation(e, kk) for (i, e, _), kk in zip(runs, k)])
+            steady = np.array([bool(g.attrs["steady"]) for _, _, g in runs])
             for column, (name, value) in enumerate(quantities):
                 y = np.array([value(g) for _, _, g in runs], dtype=float)
-                axes[0][column].plot(eta, y, marker=marker, ls="-" if "campaign" in label else "none",
-                                     label=label)
-                axes[1][column].plot(ratio, y, marker=marker, ls="-" if "campaign" in label else "none",
-                                     label=label)
+                for row, x in ((0, eta), (1, ratio)):
+                    ax = axes[row][column]
+                    # Runs that are not steady are drawn open: measured, but not a steady state.
+                    line, = ax.plot(x[steady], y[steady], marker=marker,
+                                    ls="-" if "campaign" in label else "none", label=label)
+                    if (~steady).any():
+                        ax.plot(x[~steady], y[~steady], marker=marker, ls="none", mfc="none",
+                                color=line.get_color())
                 axes[0][column].set(ylabel=name)
                 axes[1][column].set(ylabel=name)
     for ax in axes[0]:
@@ -174,6 +179,8 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
     axes[0][0].set_title("(a) against η, I = 0.1")
     axes[1][0].set_title("(b) against the work of separation W")
     axes[0][0].legend(fontsize=7)
+    axes[0][1].text(0.02, 0.92, "open: not steady (pressure not controlled)", transform=axes[0][1].transAxes,
+                    fontsize=7)
     fig.tight_layout()
     os.makedirs(out, exist_ok=True)
     for ext in ("png", "pdf"):
