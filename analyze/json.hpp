@@ -2,14 +2,29 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "options.hpp"
-
 namespace gs::analyze {
+
+/// Escapes text for a JSON string literal (quotes, backslashes, control characters).
+inline std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+      continue;
+    }
+    out += c;
+  }
+  return out;
+}
 
 /// Small JSON writer for flat summaries: keys in insertion order, numbers at full precision.
 class Json {

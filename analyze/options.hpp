@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "json.hpp"
 #include "trajectory.hpp"
 
 namespace gs::analyze {
@@ -25,21 +26,6 @@ inline bool parse(int argc, char** argv, const std::string& usage, po::options_d
   return true;
 }
 
-/// Escapes text for a JSON string literal (quotes, backslashes, control characters).
-inline std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-      continue;
-    }
-    out += c;
-  }
-  return out;
-}
 
 
 /// Reports a damaged tail on stderr; the complete records before it were processed.

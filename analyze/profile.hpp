@@ -90,7 +90,6 @@ class FlowProfile {
   Options m_options;
   std::size_t m_bins = 0;
   std::size_t m_frames = 0;
-  double m_length_sum = 0.0;  ///< Σ L Δy over frames: the denominators of ν and σ
   Sums m_total, m_window;
   std::vector<double> m_u, m_nu, m_sxy, m_syy, m_g;
   std::vector<Window> m_windows;

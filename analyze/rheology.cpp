@@ -95,7 +95,9 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     r.verdict = "steady";
   }
   const double rate = shear_rate_of(reader->parameters());
-  if (profile && std::isfinite(rate)) {
+  if (profile && path == "-") {
+    r.flow_verdict = "unknown: a stream on stdin cannot be read again for the profile";
+  } else if (profile && std::isfinite(rate)) {
     FlowProfile flow(rate, FlowProfile::Options{});
     auto frames = open_reader(path);
     while (auto record = frames->next())

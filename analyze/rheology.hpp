@@ -34,7 +34,8 @@ struct Rheology {
 };
 
 /// Reads the observables of the run at `path`; with `profile`, also its frames from the steady
-/// state on, for the flow state. Throws InputError for fewer than 16 samples.
+/// state on, for the flow state (a second reading: not for a stream on stdin, "-", whose
+/// state stays "unknown"). Throws InputError for fewer than 16 samples.
 Rheology measure_rheology(const std::string& path, bool profile = true);
 
 /// The value of a numeric run parameter, or fallback when it is absent or not a number.

@@ -124,6 +124,8 @@ sys.exit(0 if len(g) == 5 and abs(sum(g) / 5 - 1) < 1e-9 and p['state'] in ('hom
 "$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" profile - --json >pipe-profile.json
 expect profile-from-stdin grep -q '"state"' pipe-profile.json
 check profile-bad-window 2 "$analyze" profile dense.h5 --window 0
+"$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" rheology - --json >pipe-rheology.json
+expect rheology-from-stdin grep -q '"flow_state": "unknown"' pipe-rheology.json
 check rheology-flow 0 "$analyze" rheology dense.h5 --json
 expect rheology-flow-state grep -q '"flow_state": "homogeneous"' out.txt
 check tessellate-empty 1 "$analyze" tessellate empty.h5
