@@ -232,7 +232,6 @@ std::vector<double> brute_force_power_areas(const Frame& frame) {
   const Box& box = frame.box;
   const std::size_t n = frame.size();
   std::vector<double> areas(n, 0.0);
-  const Vec2 a{box.length(), 0.0}, b{box.offset(), box.height()};
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 pi = frame.position[i];
     const double wi = frame.radius[i] * frame.radius[i];
@@ -242,10 +241,10 @@ std::vector<double> brute_force_power_areas(const Frame& frame) {
     std::vector<Vec2> poly{{pi.x - big, pi.y - big}, {pi.x + big, pi.y - big},
                            {pi.x + big, pi.y + big}, {pi.x - big, pi.y + big}};
     for (std::size_t j = 0; j < n && !poly.empty(); ++j)
-      for (int u = -2; u <= 2; ++u)
-        for (int v = -2; v <= 2; ++v) {
-          if (j == i && u == 0 && v == 0) continue;
-          const Vec2 q = frame.position[j] + double(u) * a + double(v) * b;
+      box.for_each_image(2, 2, [&](ImageShift t) {
+          if (j == i && t == ImageShift{}) return;
+          if (poly.empty()) return;
+          const Vec2 q = box.image(frame.position[j], t);
           const double wq = frame.radius[j] * frame.radius[j];
           // Half-plane: 2 x·(q − p_i) ≤ |q|² − |p_i|² − w_q + w_i.
           const Vec2 normal = 2.0 * (q - pi);
@@ -259,7 +258,7 @@ std::vector<double> brute_force_power_areas(const Frame& frame) {
           }
           poly = std::move(clipped);
           if (poly.size() < 3) poly.clear();
-        }
+        });
     areas[i] = poly.empty() ? 0.0 : polygon_area(poly);
   }
   return areas;

@@ -25,15 +25,13 @@ void for_each_copy(const Frame& frame, double margin, Visit&& visit) {
   for (std::size_t k = 0; k < frame.size(); ++k) {
     const Vec2 r = frame.position[k];
     visit(k, r, static_cast<std::uint32_t>(k));
-    for (int row = -1; row <= 1; ++row)
-      for (int col = -3; col <= 3; ++col) {
-        if (row == 0 && col == 0) continue;
-        const Vec2 image{r.x + col * length + row * box.offset(), r.y + row * height};
-        if (image.x < -margin || image.x > length + margin || image.y < -margin ||
-            image.y > height + margin)
-          continue;
-        visit(k, image, static_cast<std::uint32_t>(k) | image_flag);
-      }
+    box.for_each_image(1, 3, [&](ImageShift t) {
+      if (t == ImageShift{}) return;
+      const Vec2 image = box.image(r, t);
+      if (image.x < -margin || image.x > length + margin || image.y < -margin || image.y > height + margin)
+        return;
+      visit(k, image, static_cast<std::uint32_t>(k) | image_flag);
+    });
   }
 }
 

@@ -83,6 +83,35 @@ class Box {
   Vec2 lattice_vector(ImageShift t) const {
     return {t.col * m_length + t.row * m_offset, t.row * m_height};
   }
+  /// The image r + col a + row b of a point (x rounded as r_x + col L + row δ).
+  Vec2 image(Vec2 r, ImageShift t) const {
+    return {r.x + t.col * m_length + t.row * m_offset, r.y + t.row * m_height};
+  }
+
+  /// The one enumeration of Lees–Edwards images: calls visit(t) for every lattice translation
+  /// t with |t.row| ≤ rows and |t.col| ≤ cols, row by row from the lowest, the identity
+  /// included. With cols ≥ 3 and rows ≥ 1 the images cover a margin of min(L, H) around the
+  /// primary cell for any δ ∈ [−L/2, L/2).
+  template <class Visit>
+  void for_each_image(int rows, int cols, Visit&& visit) const {
+    for (int row = -rows; row <= rows; ++row)
+      for (int col = -cols; col <= cols; ++col) visit(ImageShift{col, row});
+  }
+
+  /// The same enumeration on a grid of `rows` rows of cells over the primary cell: for the
+  /// rows row − 1, row, row + 1 around `row`, calls visit(grid_row, x_shift) with the row
+  /// wrapped into the grid and the x shift of its images (±δ across the top or bottom
+  /// boundary, the translation ±b; 0 inside). Needs rows ≥ 3.
+  template <class Visit>
+  void for_each_adjacent_row(int row, int rows, Visit&& visit) const {
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int r = row + dy;
+      if (r == rows) visit(0, m_offset);
+      else if (r == -1) visit(rows - 1, -m_offset);
+      else visit(r, 0.0);
+    }
+  }
+
   /// The lattice translation that takes `from` to `image` (image − from = col a + row b, to
   /// round-off); for an image copy of a point made with lattice_vector.
   ImageShift shift_between(Vec2 from, Vec2 image) const;

@@ -20,7 +20,7 @@ Simulation::Opening Simulation::opening(const Box& to) const {
 
 inline void Simulation::open_grain(const Opening& o, const Box& cell, Vec2 v, double w, Vec2 r,
                                    double radius, Vec2 kick, double spin, GrainView& view,
-                                   Vec2& peculiar, Moves& largest) {
+                                   Vec2& displacement, Moves& largest) {
   v += kick;
   w += spin;
   // Grains follow the cell affinely in y, and the mean shear flow with them.
@@ -30,8 +30,8 @@ inline void Simulation::open_grain(const Opening& o, const Box& cell, Vec2 v, do
   // The displacement apart from the mean flow (shear and dilation), which sets how far pair
   // separations can have moved since the last rebuild (commit_drift).
   const Vec2 du = o.dt * Vec2{v.x - o.rate * (r.y - 0.5 * o.new_height), v.y};
-  const Vec2 u = peculiar + du;
-  peculiar = u;
+  const Vec2 u = displacement + du;
+  displacement = u;
   largest.since_rebuild2 = std::max(largest.since_rebuild2, norm2(u));
   largest.step2 = std::max(largest.step2, norm2(du));
   r += o.dt * v;
@@ -46,18 +46,18 @@ inline void Simulation::open_grain(const Opening& o, const Box& cell, Vec2 v, do
   view = {r, v, v + kick, w, radius};
 }
 
-Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
+Moves Simulation::drift(std::size_t first, std::size_t last, const Box& box) {
   const Opening o = opening(box);
   const Box cell = box;  // a copy, in registers
   // Raw, unaliased pointers: otherwise every store through one array reloads the others.
-  GrainView* __restrict view = m_view.data();
-  const Vec2* __restrict force = m_force.data();
-  Vec2* __restrict peculiar = m_peculiar.data();
-  const double* __restrict torque = m_torque.data();
-  const Inertia* __restrict inertia = m_inertia.data();
+  GrainView* __restrict view = m_grains.view.data();
+  const Vec2* __restrict force = m_grains.force.data();
+  Vec2* __restrict peculiar = m_list.displacement.data();
+  const double* __restrict torque = m_grains.torque.data();
+  const Inertia* __restrict inertia = m_grains.inertia.data();
   Moves largest{0.0, 0.0};
   for (std::size_t k = first; k < last; ++k) {
-    // Position, velocity and ω from the view, their home during a run (sync_from_views).
+    // Position, velocity and ω from the view, their home during a run (sync_from_grains.views).
     const GrainView& g = view[k];
     const Inertia& in = inertia[k];
     open_grain(o, cell, g.velocity, g.omega, g.position, g.radius, (o.half_dt * in.inverse_mass) * force[k],
@@ -67,29 +67,29 @@ Simulation::Moves Simulation::drift(std::size_t first, std::size_t last, const B
 }
 
 template <Simulation::Pass pass>
-Simulation::Moves Simulation::grain_pass(std::size_t block_begin, std::size_t block_end,
+Moves Simulation::grain_pass(std::size_t block_begin, std::size_t block_end,
                                          const Box& next, bool record) {
   const Opening o = opening(next);
   const Box cell = next;  // a copy, in registers
   const double rate = o.rate, half_height = 0.5 * m_box.height();
-  const std::size_t n = size(), blocks = this->blocks();
-  GrainView* __restrict view = m_view.data();
-  Vec2* __restrict peculiar = m_peculiar.data();
-  const Inertia* __restrict inertia = m_inertia.data();
-  const Sum* __restrict cross = m_cross.data();
-  const Sum* __restrict sum = m_sum.data();
-  const std::uint32_t* __restrict cross_offset = m_cross_offset.data();
-  const std::uint32_t* __restrict cross_slots = m_cross_slots.data();
+  const std::size_t n = size(), blocks = NeighbourList::blocks(n);
+  GrainView* __restrict view = m_grains.view.data();
+  Vec2* __restrict peculiar = m_list.displacement.data();
+  const Inertia* __restrict inertia = m_grains.inertia.data();
+  const ForcePass::Sum* __restrict cross = m_forces.cross.data();
+  const ForcePass::Sum* __restrict sum = m_forces.sum.data();
+  const std::uint32_t* __restrict cross_offset = m_list.cross_offset.data();
+  const std::uint32_t* __restrict cross_slots = m_list.cross_slots.data();
   Moves largest{0.0, 0.0};
-  fetch_inbound(block_begin, block_end);
+  m_forces.fetch_inbound(m_list, block_begin, block_end);
   for (std::size_t block = block_begin; block < block_end; ++block) {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    const std::size_t first = block * grain_block, last = std::min(n, first + grain_block);
+    const std::size_t first = block * NeighbourList::grain_block, last = std::min(n, first + NeighbourList::grain_block);
     for (std::size_t k = first; k < last; ++k) {
       Vec2 f = sum[k].force;
       double ft = sum[k].ft;
       for (std::uint32_t e = cross_offset[k]; e < cross_offset[k + 1]; ++e) {
-        const Sum& c = cross[cross_slots[e]];
+        const ForcePass::Sum& c = cross[cross_slots[e]];
         f += c.force;
         ft += c.ft;
       }
@@ -97,8 +97,8 @@ Simulation::Moves Simulation::grain_pass(std::size_t block_begin, std::size_t bl
       // Torque r_k × (force on k) is −r_k f_t for both grains of a pair (n × t = 1).
       const double torque = -g.radius * ft;
       if (record) {
-        m_force[k] = f;
-        m_torque[k] = torque;
+        m_grains.force[k] = f;
+        m_grains.torque[k] = torque;
       }
       const Inertia in = inertia[k];
       // The velocity and ω changes of a half kick, alike for the closing and the opening one.
@@ -121,16 +121,16 @@ Simulation::Moves Simulation::grain_pass(std::size_t block_begin, std::size_t bl
         view[k].omega = w;
       }
     }
-    m_partial[blocks + block].sum = {s0, s1, s2, s3};
+    m_forces.partial[blocks + block].sum = {s0, s1, s2, s3};
   }
   return largest;
 }
 
-template Simulation::Moves Simulation::grain_pass<Simulation::Pass::totals>(std::size_t, std::size_t,
+template Moves Simulation::grain_pass<Simulation::Pass::totals>(std::size_t, std::size_t,
                                                                              const Box&, bool);
-template Simulation::Moves Simulation::grain_pass<Simulation::Pass::close>(std::size_t, std::size_t,
+template Moves Simulation::grain_pass<Simulation::Pass::close>(std::size_t, std::size_t,
                                                                             const Box&, bool);
-template Simulation::Moves Simulation::grain_pass<Simulation::Pass::close_and_open>(
+template Moves Simulation::grain_pass<Simulation::Pass::close_and_open>(
     std::size_t, std::size_t, const Box&, bool);
 
 }  // namespace gs::sim

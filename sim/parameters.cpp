@@ -1,113 +1,202 @@
 #include "parameters.hpp"
 
+#include <array>
+#include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
-#include <sstream>
-
-#include "error.hpp"
+#include <type_traits>
 
 namespace gs::sim {
 
 namespace {
 
-void require(bool ok, const std::string& name, double value, const std::string& rule) {
-  if (!ok) throw UsageError("--" + name + " must be " + rule + "; got " + show(value));
+bool positive(double v, const SimParameters&) { return v > 0 && std::isfinite(v); }
+bool non_negative(double v, const SimParameters&) { return v >= 0 && std::isfinite(v); }
+bool anything(double, const SimParameters&) { return true; }
+
+using P = SimParameters;
+using O = OutputSchedule;
+
+// clang-format off
+const std::array<ParameterRow, 21> table{{
+  {"grains", 'N', "number of grains", "1", "in [1, 2^31)", "number of disks N", &P::grains,
+   [](double v, const P&) { return v > 0 && v < 2147483648.0; }},
+  {"inertial_number", 'I', "inertial number I", "1", "> 0", "I = shear rate sqrt(m/P)", &P::inertial_number, positive},
+  {"cohesion_number", 0, "cohesion number eta", "1", ">= 0", "eta = gamma^2 / (2 k_n P)", &P::cohesion_number, non_negative},
+  {"strain", 0, "total strain", "1", "> 0", "total shear strain", &P::strain, positive},
+  {"seed", 0, "random seed", "1", "an integer >= 0", "random seed of the start", &P::seed, anything},
+  {"stiffness", 0, "normal stiffness k_n/P", "P", "> 0", "k_n / P", &P::stiffness, positive},
+  {"stiffness_ratio", 0, "stiffness ratio k_t/k_n", "1", ">= 0", "k_t / k_n", &P::stiffness_ratio, non_negative},
+  {"friction", 0, "friction coefficient mu", "1", ">= 0", "Coulomb friction coefficient mu", &P::friction, non_negative},
+  {"restitution", 0, "restitution e", "1", "in (0, 1]", "restitution e of a binary collision", &P::restitution,
+   [](double v, const P&) { return v > 0 && v <= 1; }},
+  {"diameter_min", 0, "smallest diameter", "d", "> 0", "smallest diameter / d", &P::diameter_min, positive},
+  {"diameter_max", 0, "largest diameter", "d", ">= the smallest diameter", "largest diameter / d", &P::diameter_max,
+   [](double v, const P& p) { return v >= p.diameter_min && std::isfinite(v); }},
+  {"time_step", 0, "time step dt/t_c", "t_c", "> 0", "dt / t_c (t_c: collision time of the lightest pair)", &P::time_step, positive},
+  {"pressure_damping", 0, "pressure damping g_P", "sqrt(m P)", "> 0 (inf fixes H)",
+   "g_P of dH/dt = (sigma_yy - P) L / g_P; inf fixes H", &P::pressure_damping, [](double v, const P&) { return v > 0; }},
+  {"aspect_ratio", 0, "aspect ratio L/H", "1", "> 0", "L / H at solid fraction 0.8", &P::aspect_ratio, positive},
+  {"initial_solid_fraction", 0, "initial solid fraction", "1", "in (0, 0.5] (random deposition without contact)",
+   "solid fraction of the contact-free start", &P::initial_solid_fraction, [](double v, const P&) { return v > 0 && v <= 0.5; }},
+  {"skin", 0, "Verlet skin", "d", "> 0", "Verlet-list skin / d", &P::skin, positive},
+  {"frame_every", 0, "frame interval", "strain", "> 0", "strain between configurations written", &O::frame_every, positive},
+  {"observe_every", 0, "observation interval", "strain", "> 0", "strain between observable samples", &O::observe_every, positive},
+  {"checkpoint_every", 0, "checkpoint interval", "strain", "> 0", "strain between checkpoints", &O::checkpoint_every, positive},
+  {"coulomb_limit", 0, "Coulomb limit", "", "elastic or total",
+   "friction limited by the elastic normal force k_n h (elastic) or by the total f_n (total)", &P::coulomb_limit, anything, true},
+  {"dashpot_pull", 0, "dashpot pull", "", "yes or no (true or false)",
+   "let the dashpot pull as grains separate (no: k_n h + g_n dh/dt clipped at 0)", &P::dashpot_pull, anything, true},
+}};
+// clang-format on
+
+/// The shortest text that reads back as the same double ("0.1", not 0.10000000000000001).
+std::string shortest(double v) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
 }
 
-std::string text(double v) { return show(v); }
+[[noreturn]] void refuse(const ParameterRow& row, const std::string& text) {
+  throw ParameterError(std::string(row.key), std::string(row.name) + " must be " + std::string(row.rule) +
+                                                 "; got '" + text + "'");
+}
+
+template <class T>
+T parse_integer(const ParameterRow& row, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const long long signed_value = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE) refuse(row, text);
+  if constexpr (std::is_unsigned_v<T>) {
+    if (signed_value < 0) refuse(row, text);
+  }
+  return static_cast<T>(signed_value);
+}
+
+double parse_double(const ParameterRow& row, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') refuse(row, text);
+  return v;
+}
+
+/// The row's member in `run`, typed, given to `use`.
+template <class Use>
+decltype(auto) with_field(const ParameterRow& row, RunParameters& run, Use&& use) {
+  return std::visit(
+      [&](auto member) -> decltype(auto) {
+        using Member = decltype(member);
+        if constexpr (std::is_same_v<Member, double OutputSchedule::*>) return use(run.output.*member);
+        else return use(run.physics.*member);
+      },
+      row.field);
+}
+
+/// Number of the rows of the physics.
+bool is_physics(const ParameterRow& row) { return !std::holds_alternative<double OutputSchedule::*>(row.field); }
+
+void check_row(const ParameterRow& row, const RunParameters& run) {
+  auto& mutable_run = const_cast<RunParameters&>(run);  // read only
+  with_field(row, mutable_run, [&](auto& value) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (value != "elastic" && value != "total") refuse(row, value);
+    } else if constexpr (!std::is_same_v<T, bool>) {
+      if (!row.accepts(static_cast<double>(value), run.physics)) refuse(row, text_of(row, run));
+    }
+  });
+}
 
 }  // namespace
 
+std::span<const ParameterRow> run_parameter_table() { return table; }
+
+std::string flag_of(std::string_view key) {
+  std::string flag(key);
+  for (char& c : flag)
+    if (c == '_') c = '-';
+  return flag;
+}
+
+std::string text_of(const ParameterRow& row, const RunParameters& run) {
+  return with_field(row, const_cast<RunParameters&>(run), [](auto& value) -> std::string {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, std::string>) return value;
+    else if constexpr (std::is_same_v<T, bool>) return value ? "yes" : "no";
+    else if constexpr (std::is_integral_v<T>) return std::to_string(value);
+    else return shortest(value);
+  });
+}
+
+void set_from_text(const ParameterRow& row, RunParameters& run, const std::string& text) {
+  with_field(row, run, [&](auto& value) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, std::string>) {
+      value = text;
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (text == "yes" || text == "true" || text == "1") value = true;
+      else if (text == "no" || text == "false" || text == "0") value = false;
+      else refuse(row, text);
+    } else if constexpr (std::is_integral_v<T>) {
+      value = parse_integer<T>(row, text);
+    } else {
+      value = parse_double(row, text);
+    }
+  });
+}
+
 void SimParameters::validate() const {
-  require(grains > 0, "grains", double(grains), "> 0");
-  require(grains < (std::int64_t(1) << 31), "grains", double(grains), "< 2^31");
-  require(inertial_number > 0 && std::isfinite(inertial_number), "inertial-number", inertial_number, "> 0");
-  require(cohesion_number >= 0 && std::isfinite(cohesion_number), "cohesion-number", cohesion_number, ">= 0");
-  require(strain > 0 && std::isfinite(strain), "strain", strain, "> 0");
-  require(stiffness > 0 && std::isfinite(stiffness), "stiffness", stiffness, "> 0");
-  require(stiffness_ratio >= 0 && std::isfinite(stiffness_ratio), "stiffness-ratio", stiffness_ratio, ">= 0");
-  require(friction >= 0 && std::isfinite(friction), "friction", friction, ">= 0");
-  require(restitution > 0 && restitution <= 1, "restitution", restitution, "in (0, 1]");
-  require(diameter_min > 0 && std::isfinite(diameter_min), "diameter-min", diameter_min, "> 0");
-  require(diameter_max >= diameter_min && std::isfinite(diameter_max), "diameter-max", diameter_max,
-          ">= diameter-min");
-  require(time_step > 0 && std::isfinite(time_step), "time-step", time_step, "> 0");
-  require(pressure_damping > 0, "pressure-damping", pressure_damping, "> 0 (inf fixes H)");
-  require(aspect_ratio > 0 && std::isfinite(aspect_ratio), "aspect-ratio", aspect_ratio, "> 0");
-  require(initial_solid_fraction > 0 && initial_solid_fraction <= 0.5, "initial-solid-fraction",
-          initial_solid_fraction, "in (0, 0.5] (random deposition without contact)");
-  require(skin > 0 && std::isfinite(skin), "skin", skin, "> 0");
-  require(frame_every > 0 && std::isfinite(frame_every), "frame-every", frame_every, "> 0");
-  require(observe_every > 0 && std::isfinite(observe_every), "observe-every", observe_every, "> 0");
-  require(checkpoint_every > 0 && std::isfinite(checkpoint_every), "checkpoint-every",
-          checkpoint_every, "> 0");
-  if (coulomb_limit != "elastic" && coulomb_limit != "total")
-    throw UsageError("--coulomb-limit must be elastic or total; got '" + coulomb_limit + "'");
+  const RunParameters run{*this, {}};
+  for (const ParameterRow& row : table)
+    if (is_physics(row)) check_row(row, run);
+}
+
+void RunParameters::validate() const {
+  for (const ParameterRow& row : table) check_row(row, *this);
+}
+
+Parameters RunParameters::to_parameters() const {
+  Parameters p;
+  for (const ParameterRow& row : table) p[std::string(row.key)] = text_of(row, *this);
+  return p;
 }
 
 Parameters SimParameters::to_parameters() const {
-  return {
-      {"grains", std::to_string(grains)},
-      {"inertial_number", text(inertial_number)},
-      {"cohesion_number", text(cohesion_number)},
-      {"strain", text(strain)},
-      {"seed", std::to_string(seed)},
-      {"stiffness", text(stiffness)},
-      {"stiffness_ratio", text(stiffness_ratio)},
-      {"friction", text(friction)},
-      {"restitution", text(restitution)},
-      {"diameter_min", text(diameter_min)},
-      {"diameter_max", text(diameter_max)},
-      {"time_step", text(time_step)},
-      {"pressure_damping", text(pressure_damping)},
-      {"aspect_ratio", text(aspect_ratio)},
-      {"initial_solid_fraction", text(initial_solid_fraction)},
-      {"skin", text(skin)},
-      {"frame_every", text(frame_every)},
-      {"observe_every", text(observe_every)},
-      {"checkpoint_every", text(checkpoint_every)},
-      {"coulomb_limit", coulomb_limit},
-      {"dashpot_pull", dashpot_pull ? "yes" : "no"},
-  };
+  const RunParameters run{*this, {}};
+  Parameters p;
+  for (const ParameterRow& row : table)
+    if (is_physics(row)) p[std::string(row.key)] = text_of(row, run);
+  return p;
+}
+
+RunParameters RunParameters::from_parameters(const Parameters& p) {
+  RunParameters run;
+  for (const ParameterRow& row : table) {
+    const auto it = p.find(std::string(row.key));
+    if (it == p.end()) {
+      if (row.optional_in_archives) continue;
+      throw InputError("parameters lack " + std::string(row.key));
+    }
+    try {
+      set_from_text(row, run, it->second);
+    } catch (const ParameterError& e) {
+      throw InputError("parameter " + std::string(row.key) + ": " + e.what());
+    }
+  }
+  return run;
 }
 
 SimParameters SimParameters::from_parameters(const Parameters& p) {
-  SimParameters s;
-  auto number = [&](const char* key, double& out) {
-    auto it = p.find(key);
-    if (it == p.end()) throw InputError(std::string("parameters lack ") + key);
-    out = std::stod(it->second);
-  };
-  double grains = 0, seed = 0;
-  number("grains", grains);
-  s.grains = static_cast<std::int64_t>(grains);
-  number("seed", seed);
-  s.seed = std::stoull(p.at("seed"));
-  number("inertial_number", s.inertial_number);
-  number("cohesion_number", s.cohesion_number);
-  number("strain", s.strain);
-  number("stiffness", s.stiffness);
-  number("stiffness_ratio", s.stiffness_ratio);
-  number("friction", s.friction);
-  number("restitution", s.restitution);
-  number("diameter_min", s.diameter_min);
-  number("diameter_max", s.diameter_max);
-  number("time_step", s.time_step);
-  number("pressure_damping", s.pressure_damping);
-  number("aspect_ratio", s.aspect_ratio);
-  number("initial_solid_fraction", s.initial_solid_fraction);
-  number("skin", s.skin);
-  number("frame_every", s.frame_every);
-  number("observe_every", s.observe_every);
-  number("checkpoint_every", s.checkpoint_every);
-  // The contact-law variants came later: runs without them used the defaults.
-  if (auto it = p.find("coulomb_limit"); it != p.end()) s.coulomb_limit = it->second;
-  if (auto it = p.find("dashpot_pull"); it != p.end()) {
-    if (it->second != "yes" && it->second != "no")
-      throw InputError("parameter dashpot_pull must be yes or no; got '" + it->second + "'");
-    s.dashpot_pull = it->second == "yes";
-  }
-  return s;
+  Parameters physics;
+  for (const ParameterRow& row : table)
+    if (auto it = p.find(std::string(row.key)); is_physics(row) && it != p.end()) physics.insert(*it);
+  // The schedule is not part of the physics: its rows take their defaults.
+  for (const ParameterRow& row : table)
+    if (!is_physics(row)) physics[std::string(row.key)] = text_of(row, RunParameters{});
+  return RunParameters::from_parameters(physics).physics;
 }
 
 ContactScales contact_scales(const SimParameters& p, double lightest_pair_mass) {

@@ -141,7 +141,7 @@ printf 'grains = 150\ninertial-number = 0.2\nstrain = 0.05\nseed = 7\n' >run.ini
 check config-file 0 "$sim" --config run.ini -q -o config.h5
 "$analyze" info config.h5 --json >config.json
 expect config-grains grep -q '"grains": 150' config.json
-expect config-inertial grep -q '"inertial_number": "0.20000000000000001"' config.json
+expect config-inertial grep -q '"inertial_number": "0.2"' config.json
 check init-frame 0 "$sim" --init dense.h5:3 --cohesion-number 2 --strain 0.05 -q -o init.h5
 "$analyze" info init.h5 --json >init.json
 expect init-records-source grep -q '"init": "dense.h5:3"' init.json

@@ -401,32 +401,45 @@ TEST(ContactLaw, TotalForceCoulombLimitLetsAPulledContactSlideFreely) {
   // A cohesive contact near its largest traction: f_n < 0. With the limit on k_n h (default)
   // it keeps a tangential spring of up to μ k_n h; with the limit on the total force it has
   // none, and a pressed contact (f_n > 0) is limited by μ f_n.
-  ContactLaw law{1e4, 5e3, 0.4, 0.4 / 5e3};
+  const auto law = ContactLaw(1e4, 5e3, 0.4, 0.1, 1.0).kernel();
+  const auto total = ContactLaw(1e4, 5e3, 0.4, 0.1, 1.0, {.coulomb_total = true}).kernel();
   const PairConstants pair{1.0, 200.0};  // cohesion 200 sqrt(h)
   const double h = 1e-4, root = std::sqrt(h);
   double xi = 0.0;
   const auto pulled = law.evaluate(pair, h, root, 0.0, 1.0, 1e-3, true, xi);
   ASSERT_LT(pulled.normal_force, 0.0);
   EXPECT_DOUBLE_EQ(-pulled.tangential_force, 0.4 * 1e4 * h);  // capped at μ k_n h
-  law.coulomb_total = 1.0;
   xi = 0.0;
-  EXPECT_EQ(law.evaluate(pair, h, root, 0.0, 1.0, 1e-3, true, xi).tangential_force, 0.0);
+  EXPECT_EQ(total.evaluate(pair, h, root, 0.0, 1.0, 1e-3, true, xi).tangential_force, 0.0);
   xi = 0.0;
-  const auto pressed = law.evaluate(pair, 1e-2, 0.1, 0.0, 1.0, 1e-3, true, xi);
+  const auto pressed = total.evaluate(pair, 1e-2, 0.1, 0.0, 1.0, 1e-3, true, xi);
   ASSERT_GT(pressed.normal_force, 0.0);
   EXPECT_NEAR(-pressed.tangential_force, 0.4 * pressed.normal_force, 1e-12);
 }
 
 TEST(ContactLaw, WithoutDashpotPullASeparatingContactFeelsOnlyCohesion) {
-  ContactLaw law{1e4, 5e3, 0.4, 0.4 / 5e3};
+  const auto law = ContactLaw(1e4, 5e3, 0.4, 0.1, 1.0).kernel();
+  const auto clipping = ContactLaw(1e4, 5e3, 0.4, 0.1, 1.0, {.dashpot_pull = false}).kernel();
   const PairConstants pair{5.0, 100.0};
   const double h = 1e-3, root = std::sqrt(h), separating = -10.0;  // k_n h = 10, g_n dh/dt = −50
   double xi = 0.0;
   const auto pulls = law.evaluate(pair, h, root, separating, 0.0, 1e-6, true, xi);
   EXPECT_NEAR(pulls.normal_force, 10.0 - 50.0 - 100.0 * root, 1e-9);
-  law.viscoelastic_floor = 0.0;
-  const auto clipped = law.evaluate(pair, h, root, separating, 0.0, 1e-6, true, xi);
+  const auto clipped = clipping.evaluate(pair, h, root, separating, 0.0, 1e-6, true, xi);
   EXPECT_NEAR(clipped.normal_force, -100.0 * root, 1e-12);
   // Approaching, the clip changes nothing.
-  EXPECT_NEAR(law.evaluate(pair, h, root, 10.0, 0.0, 1e-6, true, xi).normal_force, 10.0 + 50.0 - 100.0 * root, 1e-12);
+  EXPECT_NEAR(clipping.evaluate(pair, h, root, 10.0, 0.0, 1e-6, true, xi).normal_force, 10.0 + 50.0 - 100.0 * root, 1e-12);
+}
+
+TEST(ContactLaw, PairConstantsFollowTheReducedMassAndTheHarmonicDiameter) {
+  // g_n = 2 ζ sqrt(m_ij k_n) and f_c = γ sqrt(2 d_ij h) (docs/model.md). Two equal grains of
+  // mass 1 and radius 1/2: m_ij = 1/2, d_ij = 1. A grain paired with a much heavier one:
+  // m_ij → its own mass; with a much larger one: d_ij → 4 r (twice its diameter).
+  const ContactLaw law(1e4, 5e3, 0.4, 0.3, 2.0);
+  const PairConstants equal = law.pair_constants(1.0, 1.0, 0.5, 0.5);
+  EXPECT_NEAR(equal.damping, 2.0 * 0.3 * std::sqrt(0.5 * 1e4), 1e-12);
+  EXPECT_NEAR(equal.cohesion, 2.0 * std::sqrt(2.0), 1e-12);
+  const PairConstants wall = law.pair_constants(1.0, 1e12, 0.5, 1e12);
+  EXPECT_NEAR(wall.damping, 2.0 * 0.3 * std::sqrt(1e4), 1e-9);
+  EXPECT_NEAR(wall.cohesion, 2.0 * std::sqrt(2.0 * 2.0), 1e-9);
 }

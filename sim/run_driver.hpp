@@ -1,0 +1,30 @@
+// The run driver of gs-sim: the output schedule, the journal and the archive, checkpoints and
+// resumption, the progress bar and the summary, apart from the physics (Simulation).
+#pragma once
+
+#include <string>
+
+#include "frame.hpp"
+#include "parameters.hpp"
+
+namespace gs::sim {
+
+struct RunRequest {
+  RunParameters parameters;  ///< physics and output schedule (ignored when resuming)
+  std::string output;        ///< *.h5 archive, another name a stream, "-" a stream on stdout
+  std::string init;          ///< FILE[:FRAME] to start from, or empty for a random deposition
+  std::string summary;       ///< JSON summary file, or empty
+  bool resume = false;       ///< continue from the checkpoint beside `output`
+  bool progress = false;     ///< draw a progress bar on stderr
+  /// Recorded in the journal's header beside the parameters (command line, threads, version).
+  Parameters provenance;
+};
+
+/// Runs (or resumes) to the end. A divergence keeps every frame up to it and throws
+/// InputError; bad files throw InputError, parameters that cannot make a run ParameterError.
+void run(const RunRequest& request);
+
+/// Frame FRAME (default: the last) of FILE[:FRAME]; throws InputError.
+Frame read_init_frame(const std::string& spec);
+
+}  // namespace gs::sim
