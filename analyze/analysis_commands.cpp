@@ -13,6 +13,7 @@
 #include "correlation.hpp"
 #include "error.hpp"
 #include "json.hpp"
+#include "laws.hpp"
 #include "options.hpp"
 #include "persistence.hpp"
 #include "rheology.hpp"
@@ -25,18 +26,17 @@ namespace gs::analyze {
 
 namespace {
 
-std::string fit_json(const ExponentialFit& f) {
+Json fit_json(const ExponentialFit& f) {
   return Json()
       .number("scale", f.holds ? f.scale : NAN)
       .number("scale_error", f.holds ? f.scale_error : NAN)
       .number("amplitude", f.amplitude)
       .number("range_min", f.x_min)
       .number("range_max", f.x_max)
-      .number("points", double(f.points))
+      .integer("points", static_cast<long long>(f.points))
       .number("residual", f.residual)
       .boolean("holds", f.holds)
-      .text("verdict", f.verdict)
-      .str();
+      .text("verdict", f.verdict);
 }
 
 void print_fit(std::ostream& out, const std::string& name, const ExponentialFit& f) {
@@ -103,64 +103,40 @@ int laws(int argc, char** argv) {
                          "runs that are steady and homogeneous; the others are listed with their state.",
              options, positional, vm))
     return exit_ok;
-  std::map<double, std::vector<Rheology>> by_eta;
+  std::vector<Rheology> runs;
   for (const auto& in : inputs) {
     const bool report = in.size() > 5 && in.compare(in.size() - 5, 5, ".json") == 0;
-    Rheology r = report ? rheology_from_report(in) : measure_rheology(in);
-    by_eta[r.cohesion_number].push_back(std::move(r));
+    runs.push_back(report ? rheology_from_report(in) : measure_rheology(in));
   }
-  std::ostringstream table;
-  std::vector<std::string> groups;
-  table << std::setprecision(5);
-  for (const auto& [eta, runs] : by_eta) {
-    std::vector<double> I, nu, nu_err, mu, mu_err;
-    std::string excluded;
-    for (const auto& r : runs) {
-      if (!r.law_point()) {
-        // Reported with its numbers: a localised or fractured flow is a result, not noise.
-        excluded += " " + r.source + " (" + (r.steady ? r.flow_verdict : r.verdict) + "; nu " +
-                    brief(r.solid_fraction.mean) + ", mu* " + brief(r.friction.mean) + ")";
-        continue;
-      }
-      I.push_back(r.measured_inertial_number);
-      nu.push_back(r.solid_fraction.mean);
-      nu_err.push_back(std::max(r.solid_fraction.error, 1e-6));
-      mu.push_back(r.friction.mean);
-      mu_err.push_back(std::max(r.friction.error, 1e-6));
-    }
-    const LineFit dil = fit_line(I, nu, nu_err), fri = fit_line(I, mu, mu_err);
-    auto verdict = [&](const LineFit& f) {
-      if (f.points < 3) return std::string("fit rejected: fewer than 3 steady homogeneous runs");
-      if (!(f.reduced_chi2 <= max_chi2))
-        return "law fails: reduced chi^2 " + brief(f.reduced_chi2) + " > " + brief(max_chi2);
-      return std::string("linear law holds");
-    };
-    groups.push_back(Json()
-                         .number("cohesion_number", eta)
-                         .number("runs", double(runs.size()))
-                         .number("nu_max", dil.intercept).number("nu_max_error", dil.intercept_error)
-                         .number("a", -dil.slope).number("a_error", dil.slope_error)
-                         .number("dilatancy_reduced_chi2", dil.reduced_chi2)
-                         .text("dilatancy_verdict", verdict(dil))
-                         .number("mu_min", fri.intercept).number("mu_min_error", fri.intercept_error)
-                         .number("b", fri.slope).number("b_error", fri.slope_error)
-                         .number("friction_reduced_chi2", fri.reduced_chi2)
-                         .text("friction_verdict", verdict(fri))
-                         .text("excluded", excluded)
-                         .str());
-    table << "eta " << eta << ": " << I.size() << " steady homogeneous runs\n"
-          << "  nu  = " << dil.intercept << " ± " << dil.intercept_error << " - (" << -dil.slope
-          << " ± " << dil.slope_error << ") I   chi2/dof " << dil.reduced_chi2 << "  " << verdict(dil) << "\n"
-          << "  mu* = " << fri.intercept << " ± " << fri.intercept_error << " + (" << fri.slope
-          << " ± " << fri.slope_error << ") I   chi2/dof " << fri.reduced_chi2 << "  " << verdict(fri) << "\n";
-    if (!excluded.empty()) table << "  excluded:" << excluded << "\n";
-  }
+  const std::vector<LawFit> fits = fit_laws(runs, max_chi2);
   if (vm.count("json")) {
-    std::cout << "[";
-    for (std::size_t k = 0; k < groups.size(); ++k) std::cout << (k ? ",\n" : "\n") << groups[k];
-    std::cout << "\n]\n";
-  } else {
-    std::cout << table.str();
+    std::vector<Json> groups;
+    for (const LawFit& f : fits)
+      groups.push_back(Json()
+                           .number("cohesion_number", f.cohesion_number)
+                           .integer("runs", static_cast<long long>(f.runs))
+                           .integer("fitted_runs", static_cast<long long>(f.points))
+                           .number("nu_max", f.dilatancy.intercept).number("nu_max_error", f.dilatancy.intercept_error)
+                           .number("a", -f.dilatancy.slope).number("a_error", f.dilatancy.slope_error)
+                           .number("dilatancy_reduced_chi2", f.dilatancy.reduced_chi2)
+                           .text("dilatancy_verdict", f.dilatancy_verdict)
+                           .number("mu_min", f.friction.intercept).number("mu_min_error", f.friction.intercept_error)
+                           .number("b", f.friction.slope).number("b_error", f.friction.slope_error)
+                           .number("friction_reduced_chi2", f.friction.reduced_chi2)
+                           .text("friction_verdict", f.friction_verdict)
+                           .text("excluded", f.excluded));
+    std::cout << json_array(groups) << "\n";
+    return exit_ok;
+  }
+  std::cout << std::setprecision(5);
+  for (const LawFit& f : fits) {
+    const LineFit &dil = f.dilatancy, &fri = f.friction;
+    std::cout << "eta " << f.cohesion_number << ": " << f.points << " steady homogeneous runs\n"
+              << "  nu  = " << dil.intercept << " ± " << dil.intercept_error << " - (" << -dil.slope << " ± "
+              << dil.slope_error << ") I   chi2/dof " << dil.reduced_chi2 << "  " << f.dilatancy_verdict << "\n"
+              << "  mu* = " << fri.intercept << " ± " << fri.intercept_error << " + (" << fri.slope << " ± "
+              << fri.slope_error << ") I   chi2/dof " << fri.reduced_chi2 << "  " << f.friction_verdict << "\n";
+    if (!f.excluded.empty()) std::cout << "  excluded:" << f.excluded << "\n";
   }
   return exit_ok;
 }
@@ -215,8 +191,8 @@ int tessellate(int argc, char** argv) {
   if (output == "-") return exit_ok;  // stdout carries the frames
   if (vm.count("json")) {
     std::cout << Json()
-                     .number("frames", double(frames))
-                     .number("hidden_grains", double(hidden))
+                     .integer("frames", static_cast<long long>(frames))
+                     .integer("hidden_grains", static_cast<long long>(hidden))
                      .number("max_area_error", worst_error)
                      .number("mean_local_solid_fraction", mean_nu)
                      .number("min_local_solid_fraction", min_nu)
@@ -298,13 +274,13 @@ int correlate(int argc, char** argv) {
   const double anisotropy = grains ? NAN : field->anisotropy();
   if (vm.count("json")) {
     std::cout << Json()
-                     .number("frames", double(frames))
+                     .integer("frames", static_cast<long long>(frames))
                      .text("method", method)
                      .number("spacing", spacing)
                      .array("R", radii)
                      .array("F", values)
                      .number("anisotropy", anisotropy)
-                     .raw("correlation_length", fit_json(fit))
+                     .object("correlation_length", fit_json(fit))
                      .str()
               << "\n";
     return exit_ok;
@@ -357,39 +333,23 @@ int persistence(int argc, char** argv) {
     curves.push_back(std::move(p));
     names.push_back(reader->source());
   }
-  // Collapse: every curve against the first, linearly interpolated on its strain lags.
+  // Collapse: every curve against the first.
   double collapse = 0.0;
-  for (std::size_t c = 1; c < curves.size(); ++c) {
-    const auto& ref = curves[0];
-    const auto& other = curves[c];
-    for (std::size_t k = 0; k < ref.strain_lags().size(); ++k) {
-      const double d = ref.strain_lags()[k];
-      const auto& x = other.strain_lags();
-      if (d > x.back()) break;
-      const std::size_t j = std::min<std::size_t>(x.size() - 1, std::upper_bound(x.begin(), x.end(), d) - x.begin());
-      const std::size_t i = j == 0 ? 0 : j - 1;
-      const double t = x[j] > x[i] ? (d - x[i]) / (x[j] - x[i]) : 0.0;
-      const double value = other.values()[i] + t * (other.values()[j] - other.values()[i]);
-      collapse = std::max(collapse, std::abs(value - ref.values()[k]));
-    }
-  }
+  for (std::size_t c = 1; c < curves.size(); ++c) collapse = std::max(collapse, collapse_difference(curves[0], curves[c]));
   if (vm.count("json")) {
-    std::cout << "{\n  \"runs\": [";
+    std::vector<Json> runs;
     for (std::size_t c = 0; c < curves.size(); ++c)
-      std::cout << (c ? ",\n" : "\n")
-                << Json()
-                       .text("source", names[c])
-                       .number("frames", double(curves[c].frames()))
-                       .array("T", curves[c].time_lags())
-                       .array("D", curves[c].strain_lags())
-                       .array("P", curves[c].values())
-                       .raw("persistence_strain", fit_json(curves[c].fit(floor)))
-                       .str();
-    std::cout << "\n  ]";
-    if (curves.size() > 1)
-      std::cout << ",\n  \"collapse_max_difference\": " << collapse << ",\n  \"collapse\": "
-                << (collapse < 0.05 ? "true" : "false");
-    std::cout << "\n}\n";
+      runs.push_back(Json()
+                         .text("source", names[c])
+                         .integer("frames", static_cast<long long>(curves[c].frames()))
+                         .array("T", curves[c].time_lags())
+                         .array("D", curves[c].strain_lags())
+                         .array("P", curves[c].values())
+                         .object("persistence_strain", fit_json(curves[c].fit(floor))));
+    Json report;
+    report.objects("runs", runs);
+    if (curves.size() > 1) report.number("collapse_max_difference", collapse).boolean("collapse", collapse < 0.05);
+    std::cout << report.str() << "\n";
     return exit_ok;
   }
   for (std::size_t c = 0; c < curves.size(); ++c) {

@@ -11,6 +11,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "error.hpp"
+#include "json.hpp"
 #include "options.hpp"
 #include "stream.hpp"
 #include "trajectory.hpp"
@@ -61,22 +62,25 @@ int info(int argc, char** argv) {
   std::ostringstream out;
   out << std::setprecision(10);
   if (vm.count("json")) {
-    out << "{\n  \"source\": \"" << json_escape(reader->source()) << "\",\n  \"frames\": " << frames
-        << ",\n  \"observable_samples\": " << samples << ",\n  \"grains\": " << grains
-        << ",\n  \"length\": " << (frames ? length : 0) << ",\n  \"height\": [" << (frames ? h0 : 0)
-        << ", " << (frames ? h1 : 0) << "],\n  \"time\": [" << (frames ? t0 : 0) << ", "
-        << (frames ? t1 : 0) << "],\n  \"strain\": [" << (frames ? g0 : 0) << ", "
-        << (frames ? g1 : 0) << "],\n  \"contacts_per_frame\": {\"min\": " << min_contacts
-        << ", \"mean\": " << mean_contacts << ", \"max\": " << max_contacts
-        << "},\n  \"complete\": " << (reader->problem().empty() ? "true" : "false")
-        << ",\n  \"parameters\": {";
-    bool first = true;
-    for (const auto& [key, value] : reader->parameters()) {
-      out << (first ? "\n" : ",\n") << "    \"" << json_escape(key) << "\": \"" << json_escape(value)
-          << "\"";
-      first = false;
-    }
-    out << (first ? "}" : "\n  }") << "\n}\n";
+    Json parameters;
+    for (const auto& [key, value] : reader->parameters()) parameters.text(key, value);
+    out << Json()
+               .text("source", reader->source())
+               .integer("frames", frames)
+               .integer("observable_samples", samples)
+               .integer("grains", static_cast<long long>(grains))
+               .number("length", frames ? length : 0)
+               .array("height", {frames ? h0 : 0, frames ? h1 : 0})
+               .array("time", {frames ? t0 : 0, frames ? t1 : 0})
+               .array("strain", {frames ? g0 : 0, frames ? g1 : 0})
+               .object("contacts_per_frame", Json()
+                                                 .integer("min", static_cast<long long>(min_contacts))
+                                                 .number("mean", mean_contacts)
+                                                 .integer("max", static_cast<long long>(max_contacts)))
+               .boolean("complete", reader->problem().empty())
+               .object("parameters", parameters)
+               .str()
+        << "\n";
   } else {
     out << "source              " << reader->source() << "\n";
     out << "frames              " << frames << "\n";

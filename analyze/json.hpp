@@ -1,78 +1,64 @@
-// The JSON writer of gs-analyze's reports: flat objects, keys in insertion order, full precision.
+// The JSON of gs-analyze's reports, written by one library (nlohmann-json): keys in insertion
+// order, numbers that read back exactly, null for a value that is not finite (a rejected fit).
 #pragma once
 
 #include <cmath>
-#include <cstdio>
-#include <iomanip>
-#include <sstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace gs::analyze {
 
-/// Escapes text for a JSON string literal (quotes, backslashes, control characters).
-inline std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-      continue;
-    }
-    out += c;
-  }
-  return out;
-}
-
-/// Small JSON writer for flat summaries: keys in insertion order, numbers at full precision.
+/// An object built key by key.
 class Json {
  public:
+  using Value = nlohmann::ordered_json;
+
   Json& number(const std::string& key, double v) {
-    item(key) << (std::isfinite(v) ? format(v) : "null");
+    m_value[key] = finite(v);
+    return *this;
+  }
+  Json& integer(const std::string& key, long long v) {
+    m_value[key] = v;
     return *this;
   }
   Json& text(const std::string& key, const std::string& v) {
-    item(key) << '"' << json_escape(v) << '"';
+    m_value[key] = v;
     return *this;
   }
   Json& boolean(const std::string& key, bool v) {
-    item(key) << (v ? "true" : "false");
+    m_value[key] = v;
     return *this;
   }
   Json& array(const std::string& key, const std::vector<double>& v) {
-    auto& out = item(key);
-    out << '[';
-    for (std::size_t k = 0; k < v.size(); ++k)
-      out << (k ? ", " : "") << (std::isfinite(v[k]) ? format(v[k]) : "null");
-    out << ']';
+    Value a = Value::array();
+    for (double x : v) a.push_back(finite(x));
+    m_value[key] = std::move(a);
     return *this;
   }
-  /// Nests a JSON value, indenting its lines one level deeper.
-  Json& raw(const std::string& key, const std::string& json) {
-    auto& out = item(key);
-    for (char c : json) {
-      out << c;
-      if (c == '\n') out << "  ";
-    }
+  Json& object(const std::string& key, const Json& v) {
+    m_value[key] = v.m_value;
     return *this;
   }
-  std::string str() const { return "{" + m_body.str() + (m_first ? "}" : "\n}"); }
+  Json& objects(const std::string& key, const std::vector<Json>& v) {
+    Value a = Value::array();
+    for (const Json& x : v) a.push_back(x.m_value);
+    m_value[key] = std::move(a);
+    return *this;
+  }
+  const Value& value() const { return m_value; }
+  std::string str() const { return m_value.dump(2); }
 
  private:
-  static std::string format(double v) {
-    std::ostringstream s;
-    s << std::setprecision(17) << v;
-    return s.str();
-  }
-  std::ostream& item(const std::string& key) {
-    m_body << (m_first ? "\n  \"" : ",\n  \"") << key << "\": ";
-    m_first = false;
-    return m_body;
-  }
-  std::ostringstream m_body;
-  bool m_first = true;
+  static Value finite(double v) { return std::isfinite(v) ? Value(v) : Value(nullptr); }
+  Value m_value = Value::object();
 };
+
+/// An array of objects, as a report.
+inline std::string json_array(const std::vector<Json>& items) {
+  Json::Value a = Json::Value::array();
+  for (const Json& x : items) a.push_back(x.value());
+  return a.dump(2);
+}
 
 }  // namespace gs::analyze

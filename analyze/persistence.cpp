@@ -123,4 +123,20 @@ ExponentialFit ContactPersistence::fit(double floor) const {
   return fit_exponential(m_lags, m_values, m_lags[1], m_lags.back(), floor, false);
 }
 
+double collapse_difference(const ContactPersistence& reference, const ContactPersistence& other) {
+  double largest = 0.0;
+  const auto& x = other.strain_lags();
+  const auto& y = other.values();
+  if (x.empty()) return NAN;
+  for (std::size_t k = 0; k < reference.strain_lags().size(); ++k) {
+    const double d = reference.strain_lags()[k];
+    if (d > x.back()) break;
+    const std::size_t j = std::min<std::size_t>(x.size() - 1, std::upper_bound(x.begin(), x.end(), d) - x.begin());
+    const std::size_t i = j == 0 ? 0 : j - 1;
+    const double t = x[j] > x[i] ? (d - x[i]) / (x[j] - x[i]) : 0.0;
+    largest = std::max(largest, std::abs(y[i] + t * (y[j] - y[i]) - reference.values()[k]));
+  }
+  return largest;
+}
+
 }  // namespace gs::analyze

@@ -60,4 +60,9 @@ class ContactPersistence {
   std::vector<double> m_lags, m_time_lags, m_values;
 };
 
+/// How far two persistence curves lie apart: the largest |P_other(D) − P_reference(D)| over the
+/// reference's lags D within the other's range, the other linearly interpolated in D. Curves of
+/// runs that differ only in I collapse (Rognon et al. §4.2) when this is small (< 0.05).
+double collapse_difference(const ContactPersistence& reference, const ContactPersistence& other);
+
 }  // namespace gs::analyze

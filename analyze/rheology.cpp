@@ -30,24 +30,13 @@ double shear_rate_of(const Parameters& p) {
   return rate > 0 && std::isfinite(rate) ? rate : NAN;
 }
 
-Rheology measure_rheology(const std::string& path, bool profile) {
-  auto reader = open_reader(path);
-  std::vector<Observables> o;
-  if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
-    o = archive->observables();  // an archive keeps them apart: no frame needs decoding
-  } else {
-    while (auto r = reader->next())
-      if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
-    report_tail(*reader);
-  }
+Rheology steady_rheology(const std::vector<Observables>& o, double inertial_number, double cohesion_number) {
   Rheology r;
-  r.source = reader->source();
   if (o.size() < 16)
-    throw InputError(r.source + ": only " + std::to_string(o.size()) +
-                     " observable samples; rheology needs at least 16");
+    throw InputError("only " + std::to_string(o.size()) + " observable samples; rheology needs at least 16");
   r.samples = o.size();
-  r.inertial_number = numeric_parameter(reader->parameters(), "inertial_number", NAN);
-  r.cohesion_number = numeric_parameter(reader->parameters(), "cohesion_number", NAN);
+  r.inertial_number = inertial_number;
+  r.cohesion_number = cohesion_number;
   std::vector<double> nu, p;
   for (const auto& s : o) {
     nu.push_back(s.solid_fraction);
@@ -61,7 +50,6 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     sn.push_back(o[k].solid_fraction);
     sp.push_back(o[k].pressure);
     ss.push_back(-o[k].stress[1]);  // S = −σ_xy (docs/notation.md)
-    sm.push_back(0.0);
     sz.push_back(o[k].coordination);
   }
   r.steady_samples = sn.size();
@@ -71,7 +59,7 @@ Rheology measure_rheology(const std::string& path, bool profile) {
   // μ* = ⟨S⟩/⟨P⟩, a ratio of means: the mean of S/P is biased where P fluctuates. Its error
   // comes from blocking the linearised series S − μ* P (delta method).
   const double mu = r.shear_stress.mean / r.pressure.mean;
-  for (std::size_t k = 0; k < sm.size(); ++k) sm[k] = (ss[k] - mu * sp[k]) / r.pressure.mean;
+  for (std::size_t k = 0; k < ss.size(); ++k) sm.push_back((ss[k] - mu * sp[k]) / r.pressure.mean);
   r.friction = block_average(sm);
   r.friction.mean = mu;
   r.coordination = block_average(sz);
@@ -94,6 +82,27 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     r.steady = true;
     r.verdict = "steady";
   }
+  return r;
+}
+
+Rheology measure_rheology(const std::string& path, bool profile) {
+  auto reader = open_reader(path);
+  std::vector<Observables> o;
+  if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
+    o = archive->observables();  // an archive keeps them apart: no frame needs decoding
+  } else {
+    while (auto r = reader->next())
+      if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
+    report_tail(*reader);
+  }
+  Rheology r;
+  try {
+    r = steady_rheology(o, numeric_parameter(reader->parameters(), "inertial_number", NAN),
+                        numeric_parameter(reader->parameters(), "cohesion_number", NAN));
+  } catch (const InputError& e) {
+    throw InputError(reader->source() + ": " + e.what());
+  }
+  r.source = reader->source();
   const double rate = shear_rate_of(reader->parameters());
   if (profile && path == "-") {
     r.flow_verdict = "unknown: a stream on stdin cannot be read again for the profile";
@@ -114,20 +123,20 @@ Rheology measure_rheology(const std::string& path, bool profile) {
 }
 
 std::string rheology_json(const Rheology& r) {
-  auto est = [](const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error).str(); };
+  auto est = [](const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error); };
   return Json()
       .text("source", r.source)
       .number("inertial_number", r.inertial_number)
       .number("measured_inertial_number", r.measured_inertial_number)
       .number("cohesion_number", r.cohesion_number)
       .number("steady_from_strain", r.steady_strain)
-      .number("samples", double(r.samples))
-      .number("steady_samples", double(r.steady_samples))
-      .raw("solid_fraction", est(r.solid_fraction))
-      .raw("sigma_yy", est(r.pressure))
-      .raw("shear_stress", est(r.shear_stress))
-      .raw("effective_friction", est(r.friction))
-      .raw("coordination", est(r.coordination))
+      .integer("samples", static_cast<long long>(r.samples))
+      .integer("steady_samples", static_cast<long long>(r.steady_samples))
+      .object("solid_fraction", est(r.solid_fraction))
+      .object("sigma_yy", est(r.pressure))
+      .object("shear_stress", est(r.shear_stress))
+      .object("effective_friction", est(r.friction))
+      .object("coordination", est(r.coordination))
       .boolean("steady", r.steady)
       .text("verdict", r.verdict)
       .text("flow_state", r.flow_state)

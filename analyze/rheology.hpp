@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "frame.hpp"
 #include "statistics.hpp"
@@ -32,6 +33,12 @@ struct Rheology {
   /// Steady, and homogeneous (or of unknown profile): a point of the laws.
   bool law_point() const { return steady && (flow_state == "homogeneous" || flow_state == "unknown"); }
 };
+
+/// The steady-state rheology of a series of observable samples (in strain order) of a run at
+/// imposed I and η: where the steady state starts, the block averages over it, and the verdict.
+/// Throws InputError for fewer than 16 samples.
+Rheology steady_rheology(const std::vector<Observables>& samples, double inertial_number,
+                         double cohesion_number);
 
 /// Reads the observables of the run at `path`; with `profile`, also its frames from the steady
 /// state on, for the flow state (a second reading: not for a stream on stdin, "-", whose

@@ -7,6 +7,7 @@ add_library(gs_analysis STATIC
   analyze/correlation.cpp
   analyze/analysis_commands.cpp
   analyze/rheology.cpp
+  analyze/laws.cpp
   analyze/periodic_components.cpp
   analyze/clusters.cpp
   analyze/profile.cpp
@@ -14,7 +15,7 @@ add_library(gs_analysis STATIC
 )
 target_include_directories(gs_analysis PUBLIC analyze)
 target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX
-                      PRIVATE nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json)
 
 add_executable(gs_analyze analyze/main.cpp)
 target_link_libraries(gs_analyze PRIVATE gs_analysis)

@@ -20,9 +20,9 @@ namespace gs::analyze {
 
 namespace {
 
-std::string estimate_json(const std::vector<double>& series) {
+Json estimate_json(const std::vector<double>& series) {
   const Estimate e = block_average(series);
-  return Json().number("mean", e.mean).number("error", e.error).str();
+  return Json().number("mean", e.mean).number("error", e.error);
 }
 
 double fraction_true(const std::vector<bool>& flags) {
@@ -126,17 +126,16 @@ int clusters(int argc, char** argv) {
       per_frame.push_back(histogram[s] / per);
     }
   const auto& life = clusters.lifetimes();
-  const std::string lifetime =
+  const Json lifetime =
       Json()
-          .number("tracked_size", double(tracked))
-          .number("completed", double(life.completed))
-          .number("censored", double(life.censored))
+          .integer("tracked_size", static_cast<long long>(tracked))
+          .integer("completed", static_cast<long long>(life.completed))
+          .integer("censored", static_cast<long long>(life.censored))
           .number("mean", life.mean)
           .number("size_weighted_mean", life.size_weighted_mean)
           .number("longest", life.longest)
           .number("survival_per_frame", life.survival_per_frame)
-          .number("frame_interval", frames.size() > 1 ? (frames.back().strain - frames.front().strain) / (per - 1) : NAN)
-          .str();
+          .number("frame_interval", frames.size() > 1 ? (frames.back().strain - frames.front().strain) / (per - 1) : NAN);
   Json out;
   out.text("source", reader->source())
       .text("bond_rule", bond_rule_name(rule))
@@ -144,14 +143,14 @@ int clusters(int argc, char** argv) {
       .number("from_strain", frames.front().strain)
       .number("to_strain", frames.back().strain)
       .number("frames", per)
-      .raw("mass_weighted_size", estimate_json(size))
-      .raw("largest_fraction", estimate_json(largest))
-      .raw("clusters_per_frame", estimate_json(count))
-      .raw("percolating_mass_fraction", estimate_json(spanning))
+      .object("mass_weighted_size", estimate_json(size))
+      .object("largest_fraction", estimate_json(largest))
+      .object("clusters_per_frame", estimate_json(count))
+      .object("percolating_mass_fraction", estimate_json(spanning))
       .number("percolates_x", fraction_true(px))
       .number("percolates_y", fraction_true(py))
-      .raw("size_distribution", Json().array("size", sizes).array("clusters_per_frame", per_frame).str())
-      .raw("lifetime", lifetime)
+      .object("size_distribution", Json().array("size", sizes).array("clusters_per_frame", per_frame))
+      .object("lifetime", lifetime)
       .array("strain", [&] { std::vector<double> v; for (const auto& f : frames) v.push_back(f.strain); return v; }())
       .array("largest_fraction_per_frame", largest)
       .array("mass_weighted_size_per_frame", size);
@@ -167,16 +166,15 @@ int clusters(int argc, char** argv) {
       vy.push_back(f.spans_y);
     }
     log_histogram(regions.areas(), 0.125, per, edges, counts);
-    out.raw("voids", Json()
+    out.object("voids", Json()
                          .number("threshold", threshold)
-                         .raw("void_fraction", estimate_json(void_fraction))
-                         .raw("largest_area", estimate_json(void_largest))
-                         .raw("voids_per_frame", estimate_json(void_count))
+                         .object("void_fraction", estimate_json(void_fraction))
+                         .object("largest_area", estimate_json(void_largest))
+                         .object("voids_per_frame", estimate_json(void_count))
                          .number("spans_x", fraction_true(vx))
                          .number("spans_y", fraction_true(vy))
-                         .raw("area_distribution", Json().array("edges", edges).array("voids_per_frame", counts).str())
-                         .array("void_fraction_per_frame", void_fraction)
-                         .str());
+                         .object("area_distribution", Json().array("edges", edges).array("voids_per_frame", counts))
+                         .array("void_fraction_per_frame", void_fraction));
   }
   if (vm.count("labels")) {
     auto as_doubles = [](const std::vector<std::uint32_t>& v) {
@@ -193,7 +191,7 @@ int clusters(int argc, char** argv) {
     last.number("strain", frames.back().strain).array("cluster", as_doubles(clusters.labels()))
         .array("cluster_spans", spans);
     if (voids) last.array("void", as_doubles(regions.labels()));
-    out.raw("last_frame", last.str());
+    out.object("last_frame", last);
   }
   if (vm.count("json")) {
     std::cout << out.str() << "\n";
@@ -271,22 +269,21 @@ int profile(int argc, char** argv) {
     }
     std::cout << Json()
                      .text("source", reader->source())
-                     .number("frames", double(flow.frames()))
+                     .integer("frames", static_cast<long long>(flow.frames()))
                      .number("from_strain", start)
                      .number("shear_rate", rate)
-                     .number("bins", double(flow.bins()))
+                     .integer("bins", static_cast<long long>(flow.bins()))
                      .array("s", flow.centres())
                      .array("v_x", flow.velocity())
                      .array("solid_fraction", flow.solid_fraction())
                      .array("sigma_xy", flow.shear_stress())
                      .array("sigma_yy", flow.normal_stress())
                      .array("local_shear_rate", flow.shear_rate())
-                     .raw("windows", Json()
-                                         .array("from_strain", from)
-                                         .array("to_strain", to)
-                                         .array("localisation", lambda)
-                                         .array("loosest_ratio", loosest)
-                                         .str())
+                     .object("windows", Json()
+                                            .array("from_strain", from)
+                                            .array("to_strain", to)
+                                            .array("localisation", lambda)
+                                            .array("loosest_ratio", loosest))
                      .number("localisation", flow.localisation())
                      .number("loosest_ratio", flow.loosest_ratio())
                      .number("banded_fraction", flow.banded_fraction())

@@ -29,6 +29,7 @@ set(GS_TEST_LIBS gs_analysis)
 gs_test(test_tessellation unit test_tessellation.cpp)
 gs_test(test_analysis unit test_analysis.cpp)
 gs_test(test_structure unit test_structure.cpp)
+gs_test(test_laws unit test_laws.cpp)
 
 # Benchmarks print their figures; they are not tests (docs/performance.md).
 find_package(benchmark QUIET)
