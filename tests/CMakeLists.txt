@@ -58,5 +58,5 @@ set_tests_properties(integration.campaign PROPERTIES LABELS integration TIMEOUT 
 
 # The accuracy charts and tables are regenerated from the committed data/accuracy alone.
 add_test(NAME integration.accuracy_charts
-         COMMAND bash -c "out=$(mktemp -d) && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/analyze/figures/accuracy_charts.py ${PROJECT_SOURCE_DIR}/data/accuracy $out > $out/tables.md && for c in timestep size stiffness pressure correlation persistence; do test -s $out/accuracy_$c.png && test -s $out/accuracy_$c.pdf || exit 1; done && grep -q '| 16000 |' $out/tables.md && rm -rf $out")
+         COMMAND bash -c "out=$(mktemp -d) && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/granshear accuracy ${PROJECT_SOURCE_DIR}/data/accuracy $out > $out/tables.md && for c in timestep size stiffness pressure correlation persistence; do test -s $out/accuracy_$c.png && test -s $out/accuracy_$c.pdf || exit 1; done && grep -q '| 16000 |' $out/tables.md && rm -rf $out")
 set_tests_properties(integration.accuracy_charts PROPERTIES LABELS integration TIMEOUT 120)

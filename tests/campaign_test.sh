@@ -15,10 +15,10 @@ for n in 1 2 3 4 5 6; do
 done
 # The figures come from the reduced archive alone: redraw them without the raw runs.
 rm -rf "$work/mini/runs" "$work/mini/figures"
-/usr/bin/python3 "$root/analyze/figures/make_figures.py" "$work/mini/campaign/reduced.h5" "$work/mini/figures"
+/usr/bin/python3 "$root/python/granshear" paper "$work/mini/campaign/reduced.h5" "$work/mini/figures"
 test -s "$work/mini/figures/fig4.pdf"
 # The transition's table and Fig. 7 come from the reduced archive too.
-/usr/bin/python3 "$root/analyze/figures/transition.py" --campaign "$work/mini/campaign/reduced.h5" \
+/usr/bin/python3 "$root/python/granshear" transition --campaign "$work/mini/campaign/reduced.h5" \
   --figure "$work/mini/figures" >"$work/transition.md"
 grep -q "^| 0.1 |" "$work/transition.md" && test -s "$work/mini/figures/fig7.png"
 /usr/bin/python3 - "$work/mini/campaign/reduced.h5" <<'PY'
