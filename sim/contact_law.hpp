@@ -30,7 +30,7 @@ struct PairConstants {
 /// The Coulomb limit applies to the accumulated tangential displacement ξ:
 /// k_t |ξ| ≤ μ f_e with f_e = k_n h, so cohesion does not weaken friction (docs/model.md).
 ///
-/// Two variants (docs/validation.md, "Where the transition lives"), both off by default:
+/// Two variants (docs/validation.md, "Why our transition lies at larger η"), both off by default:
 ///  * Coulomb limit "total": k_t |ξ| ≤ μ max(f_n, 0), f_n the total normal force (dashpot and
 ///    cohesion included), so a pulled contact slides freely;
 ///  * no dashpot pull: the visco-elastic part k_n h + g_n dh/dt is clipped at 0; cohesion

@@ -1,4 +1,4 @@
-// The random start of a run (docs/model.md, "Preparation").
+// The random start of a run (docs/model.md, "Grains and cell").
 #include <algorithm>
 #include <cmath>
 #include <functional>

@@ -17,7 +17,7 @@ constexpr std::size_t grain_block = NeighbourList::grain_block;
 /// prefetches for lines another core holds was dropped (no gain), loads are not. Asked for all
 /// at once at the start of a phase, the lines another core wrote (the views of the grains across
 /// a share boundary, the forces left in cross slots) arrive with their transfers overlapping,
-/// instead of one miss at a time (docs/performance.md, "Two threads").
+/// instead of one miss at a time (docs/performance.md, "Two threads on this machine").
 inline void touch(const void* line) {
   const unsigned char byte = *static_cast<const volatile unsigned char*>(line);
   asm volatile("" : : "r"(byte));

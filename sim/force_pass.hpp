@@ -1,5 +1,5 @@
 // The force pass: the contact law over the Verlet list, in fixed blocks of grains, each force
-// summed on both grains without atomics (docs/performance.md, "The force pass").
+// summed on both grains without atomics (docs/performance.md, "How the engine is built").
 #pragma once
 
 #include <array>

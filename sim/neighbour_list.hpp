@@ -1,6 +1,6 @@
 // The Verlet list of a run: pairs closer than r_i + r_j + skin, in fixed blocks of grains, with
 // the bookkeeping that lets two threads sum forces without atomics and skip pairs known to be
-// apart (docs/performance.md, "The force pass").
+// apart (docs/performance.md, "How the engine is built").
 #pragma once
 
 #include <cstddef>

@@ -23,7 +23,7 @@ namespace gs::sim {
 
 /// A barrier that spins first, then sleeps. An OpenMP barrier costs several times a spinning
 /// counter, which matters when a step lasts tens of microseconds (docs/performance.md, "Two
-/// threads"). A waiter that only spun while its partner waits for a core (two runs sharing the
+/// threads on this machine"). A waiter that only spun while its partner waits for a core (two runs sharing the
 /// machine) could lose a whole time slice per barrier; after the spin it sleeps on the counter
 /// (a Linux futex) until the last thread wakes it.
 class StepBarrier {
