@@ -184,7 +184,7 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   if (file && std::memcmp(magic, checkpoint_magic, 6) == 0 && std::memcmp(magic, checkpoint_magic, 8) != 0)
     throw InputError(path + ": checkpoint of another gs-sim version (format " + std::string(magic + 6, 2) +
                      ", this one writes " + std::string(checkpoint_magic + 6, 2) +
-                     "); it cannot continue bit for bit, restart the run or use --init on its last frame");
+                     "); it cannot continue bit for bit, restart the run, or start a new one from its last frame");
   if (!file || std::memcmp(magic, checkpoint_magic, 8) != 0) throw InputError(path + ": not a gs-sim checkpoint");
   Binary in(file, path);
   try {

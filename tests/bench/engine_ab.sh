@@ -14,18 +14,14 @@ sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(1000 16000)
 repeat=${REPEAT:-3}
 mkdir -p "$work"
+. "$(dirname "$0")/scene.sh"
 pinned=0
 command -v taskset >/dev/null && [ "$(nproc)" -ge 2 ] && pinned=1
 mps() { /usr/bin/python3 -c "import json; print('%.3f' % (json.load(open('$1'))['particle_steps_per_second'] / 1e6))"; }
 best() { printf '%s\n' "$@" | sort -g | tail -1; }
 printf '%-7s %-4s %-8s %-8s %-8s %s\n' N eta threads A B B/A
 for n in "${sizes[@]}"; do
-  prep=$work/prep$n.h5
-  [ -e "$prep" ] || "$b" -N "$n" --strain 1.2 --pressure-damping 10 --initial-solid-fraction 0.5 \
-    --frame-every 0.6 -q -o "$prep"
-  steps=$(( 40000000 / n ))
-  dt=$(/usr/bin/python3 -c "import h5py; print(h5py.File('$prep')['parameters'].attrs['time_step_absolute'].decode())")
-  strain=$(/usr/bin/python3 -c "print($steps * 0.1 * $dt)")
+  bench_scene "$b" "$n" "$work"  # sets prep, steps, strain
   declare -A runs=()
   for r in $(seq "$repeat"); do
     core=""

@@ -24,12 +24,12 @@ sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(1000 4000 16000 64000)
 repeat=${REPEAT:-2}
 mkdir -p "$work"
+. "$root/tests/bench/scene.sh"
 sim=$build/gs-sim
 have_lammps=0
 command -v lmp >/dev/null && have_lammps=1
 pinned=0
 command -v taskset >/dev/null && [ "$(nproc)" -ge 2 ] && pinned=1
-rate=0.1
 mps() {  # throughput of a summary file, in millions
   /usr/bin/python3 -c "import json; print('%.2f' % (json.load(open('$1'))['particle_steps_per_second'] / 1e6))"
 }
@@ -40,13 +40,7 @@ ratio() { /usr/bin/python3 -c "print('%.2f' % ($1 / $2))"; }
 printf '%-7s %-4s %-8s %-14s %s\n' N eta threads "Mparticle-steps/s" note
 for n in "${sizes[@]}"; do
   [ -x "$build/tests/core_latency" ] && printf '# N = %s: ' "$n" && "$build/tests/core_latency" --round-trip
-  prep=$work/prep$n.h5
-  [ -e "$prep" ] || "$sim" -N "$n" --strain 1.2 --pressure-damping 10 --initial-solid-fraction 0.5 \
-    --frame-every 0.6 -q -o "$prep"
-  steps=$(( 40000000 / n ))
-  # strain = steps x shear rate x dt; dt from the prepared run's parameters
-  dt=$(/usr/bin/python3 -c "import h5py; print(h5py.File('$prep')['parameters'].attrs['time_step_absolute'].decode())")
-  strain=$(/usr/bin/python3 -c "print($steps * $rate * $dt)")
+  bench_scene "$sim" "$n" "$work"  # sets prep, steps, strain
   run() {  # eta threads tag [core]
     ${4:+taskset -c "$4"} "$sim" --init "$prep" --cohesion-number "$1" --strain "$strain" --frame-every 100 \
       --observe-every 100 --threads "$2" -q -o "$work/run$3.gs" --summary "$work/summary$3.json"
