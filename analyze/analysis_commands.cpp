@@ -158,7 +158,10 @@ int tessellate(int argc, char** argv) {
     return exit_ok;
   auto reader = open_reader(input);
   std::unique_ptr<TrajectoryWriter> writer;
-  if (!output.empty()) writer = open_writer(output, format_for(output), reader->parameters());
+  if (!output.empty()) {
+    refuse_overwriting(input, output);
+    writer = open_writer(output, format_for(output), reader->parameters());
+  }
   RadicalTessellation tessellation(margin);
   std::size_t frames = 0, hidden = 0;
   double worst_error = 0.0, mean_nu = 0.0, min_nu = INFINITY, max_nu = 0.0;

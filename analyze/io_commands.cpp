@@ -1,5 +1,7 @@
 // gs-analyze info, pack, cat and export: inspecting, converting and exporting trajectories.
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -137,6 +139,7 @@ int pack(int argc, char** argv) {
                          "archive (written to a temporary name, then renamed).",
              options, positional, vm))
     return exit_ok;
+  refuse_overwriting(input, output);
   auto reader = open_reader(input);
   auto writer = open_writer(output, Format::archive, reader->parameters());
   copy_records(*reader, *writer, 0, std::numeric_limits<long>::max());
@@ -175,6 +178,7 @@ int cat(int argc, char** argv) {
     }
     parse_range(range, count, first, last, stride);
   }
+  refuse_overwriting(input, output);
   StreamWriter writer(output, reader->parameters());
   copy_records(*reader, writer, first, last, stride);
   writer.close();
@@ -223,6 +227,10 @@ int export_frames(int argc, char** argv) {
     throw UsageError("--contacts needs --format lammps");
   long first = 0, last = std::numeric_limits<long>::max();
   if (!range.empty()) parse_range(range, std::numeric_limits<long>::max(), first, last);
+  refuse_overwriting(input, output);
+  if (!contacts.empty()) refuse_overwriting(input, contacts);
+  if (!contacts.empty() && contacts == output)
+    throw UsageError("--contacts and --output are the same file " + output);
   auto reader = open_reader(input);
   std::ofstream file, contact_file;
   if (output != "-") {
@@ -284,7 +292,15 @@ int export_frames(int argc, char** argv) {
     }
   }
   out.flush();
-  if (!out) throw InputError("cannot write " + output);
+  if (!out) throw InputError("cannot write " + output + ": " + std::strerror(errno));
+  if (output != "-") {
+    file.close();
+    if (!file) throw InputError("cannot write " + output + ": " + std::strerror(errno));
+  }
+  if (!contacts.empty()) {
+    contact_file.close();
+    if (!contact_file) throw InputError("cannot write " + contacts + ": " + std::strerror(errno));
+  }
   report_tail(*reader);
   return exit_ok;
 }

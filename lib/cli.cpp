@@ -1,7 +1,9 @@
 #include "cli.hpp"
 
 #include <boost/program_options/errors.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "error.hpp"
@@ -33,7 +35,15 @@ void keep_freed_memory() {
 int run_command(const std::string& program, const std::function<int()>& body) {
   keep_freed_memory();
   try {
-    return body();
+    const int code = body();
+    // A report that did not reach its reader (a full disk behind stdout) is a failure, not a
+    // success with nothing written.
+    errno = 0;
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout))
+      throw InputError(std::string("cannot write standard output: ") +
+                       (errno ? std::strerror(errno) : "write failed"));
+    return code;
   } catch (const UsageError& e) {
     std::cerr << program << ": " << e.what() << " (see --help)\n";
     return exit_usage;

@@ -64,6 +64,7 @@ class In {
     const std::size_t bytes = n * sizeof(T);
     if (n > m_buffer.size() || bytes > m_buffer.size() - m_pos)
       throw InputError(std::string(m_what) + " record is shorter than its fields");
+    if (bytes == 0) return;  // an empty array may have no storage: memcpy needs valid pointers
     std::memcpy(data, m_buffer.data() + m_pos, bytes);
     m_pos += bytes;
   }

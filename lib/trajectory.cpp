@@ -1,5 +1,7 @@
 #include "trajectory.hpp"
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <cstring>
 
@@ -33,6 +35,15 @@ std::unique_ptr<TrajectoryReader> open_reader(const std::string& path) {
   if (got == 8 && std::memcmp(magic, hdf5_signature, 8) == 0)
     return std::make_unique<ArchiveReader>(path);
   return std::make_unique<StreamReader>(path);
+}
+
+void refuse_overwriting(const std::string& input, const std::string& output) {
+  if (input == "-" || output == "-") return;
+  struct stat in {}, out {};
+  if (::stat(input.c_str(), &in) != 0 || ::stat(output.c_str(), &out) != 0) return;
+  if (in.st_dev == out.st_dev && in.st_ino == out.st_ino)
+    throw UsageError("the output " + output + " is the input " + input +
+                     ": writing it would destroy what is read; choose another output");
 }
 
 std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format format,

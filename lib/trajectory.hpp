@@ -44,6 +44,11 @@ Format format_for(const std::string& path);
 
 /// Opens an archive or a stream (detected from its first bytes); "-" is stdin.
 std::unique_ptr<TrajectoryReader> open_reader(const std::string& path);
+/// Throws UsageError when `output` names the same file as `input` (same device and inode, so
+/// also through another path or a link): writing it would destroy what is being read.
+/// "-" and outputs that do not exist yet pass.
+void refuse_overwriting(const std::string& input, const std::string& output);
+
 /// Opens a writer of the given format; "-" is stdout (stream only).
 std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format format,
                                               const Parameters& parameters);

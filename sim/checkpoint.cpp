@@ -1,26 +1,31 @@
 // The checkpoint codec: the complete dynamical state of a Simulation in a binary file, so that
 // a resumed run continues bit for bit (docs/trajectory-format.md, "Checkpoints").
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "error.hpp"
 #include "simulation.hpp"
+#include "stream.hpp"
 
 namespace gs::sim {
 
 namespace {
 
-// Version 03: the arithmetic of the force loop changed in 02 and again in 03 (rounding differs),
-// so a run checkpointed by an older gs-sim would not continue bit for bit; such checkpoints are
-// refused.
-constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '3'};
+// Version 04: the content of 03 followed by a CRC-32 of everything before it, so that a damaged
+// checkpoint is an error rather than another run. (The arithmetic of the force pass changed in
+// 02 and 03.) Checkpoints of other versions are refused.
+constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '4'};
 
 /// Little-endian native values and length-prefixed vectors and strings.
 class Binary {
  public:
-  Binary(std::fstream& file, const std::string& path) : m_file(file), m_path(path) {}
+  Binary(std::iostream& file, const std::string& path) : m_file(file), m_path(path) {}
   template <class T>
   void put(const T& v) { m_file.write(reinterpret_cast<const char*>(&v), sizeof v); }
   template <class T>
@@ -56,9 +61,34 @@ class Binary {
   }
 
  private:
-  std::fstream& m_file;
+  std::iostream& m_file;
   const std::string& m_path;
 };
+
+/// Throws InputError unless the loaded state is one that a run could have written: sizes that
+/// agree, finite values, positive radii and masses, grains in the cell, a permutation back to
+/// frame order.
+void validate_state(const Grains& g, const Box& box, const std::string& path) {
+  const std::size_t n = g.position.size();
+  auto bad = [&](const std::string& what) { throw InputError(path + ": corrupt checkpoint (" + what + ")"); };
+  if (n == 0) bad("no grains");
+  if (g.velocity.size() != n || g.force.size() != n || g.omega.size() != n || g.torque.size() != n ||
+      g.radius.size() != n || g.mass.size() != n || g.id.size() != n || g.original.size() != n)
+    bad("per-grain arrays of different lengths");
+  std::vector<bool> seen(n, false);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool finite = std::isfinite(g.position[k].x) && std::isfinite(g.position[k].y) &&
+                        std::isfinite(g.velocity[k].x) && std::isfinite(g.velocity[k].y) &&
+                        std::isfinite(g.force[k].x) && std::isfinite(g.force[k].y) &&
+                        std::isfinite(g.omega[k]) && std::isfinite(g.torque[k]);
+    if (!finite) bad("a value that is not finite, grain " + std::to_string(k));
+    if (!(g.radius[k] > 0) || !std::isfinite(g.radius[k]) || !(g.mass[k] > 0) || !std::isfinite(g.mass[k]))
+      bad("radius or mass of grain " + std::to_string(k));
+    if (!box.contains(g.position[k])) bad("grain " + std::to_string(k) + " outside the cell");
+    if (g.original[k] >= n || seen[g.original[k]]) bad("the order of the grains");
+    seen[g.original[k]] = true;
+  }
+}
 
 }  // namespace
 
@@ -132,6 +162,26 @@ class CheckpointCodec {
     if (pair_j.size() != pair_i.size() || pair_xi.size() != pair_i.size() || pair_h.size() != pair_i.size() ||
         stress.size() != 4 || contact_stress.size() != 4)
       throw InputError(path + ": corrupt checkpoint");
+    validate_state(g, s.m_box, path);
+    const auto all_finite = [](const auto& values) {
+      for (const auto& v : values)
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Vec2>) {
+          if (!std::isfinite(v.x) || !std::isfinite(v.y)) return false;
+        } else if (!std::isfinite(v)) {
+          return false;
+        }
+      return true;
+    };
+    if (!all_finite(pair_xi) || !all_finite(pair_h) || !all_finite(displacement) || !all_finite(stress) ||
+        !all_finite(contact_stress) || !(reference_height > 0) || !std::isfinite(reference_height) ||
+        !(strain_since >= 0) || !std::isfinite(strain_since) || !(displacement_max >= 0) ||
+        !std::isfinite(displacement_max))
+      throw InputError(path + ": corrupt checkpoint (neighbour list or stress)");
+    if (!std::isfinite(s.m_time) || !std::isfinite(s.m_strain) || !std::isfinite(s.m_height_rate) ||
+        s.m_step < 0 || !std::isfinite(s.m_kinetic_before))
+      throw InputError(path + ": corrupt checkpoint (clock)");
+    if (static_cast<std::int64_t>(g.size()) != s.m_parameters.grains)
+      throw InputError(path + ": corrupt checkpoint (number of grains)");
     auto forces = g.force;
     auto torques = g.torque;
     s.initialise_derived();
@@ -164,33 +214,57 @@ class CheckpointCodec {
 
 void Simulation::save_checkpoint(const std::string& path, const std::vector<std::int64_t>& extra) const {
   const std::string temp = path + ".tmp";
+  std::stringstream content(std::ios::in | std::ios::out | std::ios::binary);
+  content.write(checkpoint_magic, 8);
+  Binary out(content, temp);
+  CheckpointCodec::save(*this, out, extra);
+  const std::string bytes = content.str();
+  const std::uint32_t crc = crc32(bytes.data(), bytes.size());
   {
-    std::fstream file(temp, std::ios::out | std::ios::binary | std::ios::trunc);
-    if (!file) throw InputError("cannot write checkpoint " + temp);
-    Binary out(file, temp);
-    file.write(checkpoint_magic, 8);
-    CheckpointCodec::save(*this, out, extra);
-    file.flush();
-    if (!file) throw InputError("cannot write checkpoint " + temp);
+    std::ofstream file(temp, std::ios::binary | std::ios::trunc);
+    if (!file) throw InputError("cannot write checkpoint " + temp + ": " + std::strerror(errno));
+    file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    file.write(reinterpret_cast<const char*>(&crc), sizeof crc);
+    file.close();
+    if (!file) {
+      const int error = errno;
+      std::filesystem::remove(temp);
+      throw InputError("cannot write checkpoint " + temp + ": " + std::strerror(error));
+    }
   }
   std::filesystem::rename(temp, path);
 }
 
 Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std::int64_t>& extra) {
-  std::fstream file(path, std::ios::in | std::ios::binary);
-  if (!file) throw InputError("cannot open checkpoint " + path);
-  char magic[8];
-  file.read(magic, 8);
-  if (file && std::memcmp(magic, checkpoint_magic, 6) == 0 && std::memcmp(magic, checkpoint_magic, 8) != 0)
-    throw InputError(path + ": checkpoint of another gs-sim version (format " + std::string(magic + 6, 2) +
-                     ", this one writes " + std::string(checkpoint_magic + 6, 2) +
-                     "); it cannot continue bit for bit, restart the run, or start a new one from its last frame");
-  if (!file || std::memcmp(magic, checkpoint_magic, 8) != 0) throw InputError(path + ": not a gs-sim checkpoint");
-  Binary in(file, path);
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError("cannot open checkpoint " + path + ": " + std::strerror(errno));
+  std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (file.bad()) throw InputError("cannot read checkpoint " + path + ": " + std::strerror(errno));
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), checkpoint_magic, 6) == 0 &&
+      std::memcmp(bytes.data(), checkpoint_magic, 8) != 0)
+    throw InputError(path + ": checkpoint of another gs-sim version (format " + bytes.substr(6, 2) +
+                     ", this one reads " + std::string(checkpoint_magic + 6, 2) +
+                     "); restart the run, or start a new one from its last frame");
+  if (bytes.size() < 12 || std::memcmp(bytes.data(), checkpoint_magic, 8) != 0)
+    throw InputError(path + ": not a gs-sim checkpoint");
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 4, 4);
+  bytes.resize(bytes.size() - 4);
+  if (crc32(bytes.data(), bytes.size()) != stored)
+    throw InputError(path + ": corrupt checkpoint (checksum mismatch)");
+  std::stringstream content(bytes.substr(8), std::ios::in | std::ios::out | std::ios::binary);
+  Binary in(content, path);
   try {
-    return CheckpointCodec::load(in, path, extra);
-  } catch (const UsageError& e) {  // parameters that do not make a run
+    Simulation loaded = CheckpointCodec::load(in, path, extra);
+    if (content.peek() != std::char_traits<char>::eof())
+      throw InputError(path + ": corrupt checkpoint (bytes after its end)");
+    return loaded;
+  } catch (const UsageError& e) {  // parameters or a cell that do not make a run
     throw InputError(path + ": corrupt checkpoint (" + e.what() + ")");
+  } catch (const std::length_error& e) {
+    throw InputError(path + ": corrupt checkpoint (" + e.what() + ")");
+  } catch (const std::bad_alloc&) {
+    throw InputError(path + ": corrupt checkpoint (sizes beyond memory)");
   }
 }
 

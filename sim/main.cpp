@@ -52,6 +52,7 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
     ("threads", po::value(&threads)->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS or all cores)")
     ("init", po::value(&r.init), "start from FILE[:FRAME] of a trajectory (default: its last frame)")
     ("resume", "continue a killed run from the checkpoint beside --output")
+    ("force", "start a new run over a killed run's checkpoint and journal (they are lost)")
     ("summary", po::value(&r.summary), "write a JSON summary of the run to this file")
     ("quiet,q", "no progress bar");
   std::map<std::string, std::string> given;
@@ -77,7 +78,13 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   for (const sim::ParameterRow& row : sim::run_parameter_table())
     sim::set_from_text(row, r.parameters, given.at(std::string(row.key)));
   r.resume = vm.count("resume") > 0;
-  r.progress = vm.count("quiet") == 0 && isatty(STDERR_FILENO);
+  r.force = vm.count("force") > 0;
+  if (r.resume && !r.init.empty()) throw UsageError("--init cannot change a resumed run");
+  if (r.resume && r.force) throw UsageError("--resume and --force exclude each other");
+  // What the command line set explicitly: a resumed run checks it against the parameters it
+  // began with, a run from --init against the frame it starts from.
+  for (const sim::ParameterRow& row : sim::run_parameter_table())
+    if (!vm[sim::flag_of(row.key)].defaulted()) r.given[std::string(row.key)] = given.at(std::string(row.key));
   if (!r.resume) r.parameters.validate();
   if (threads < 0) throw UsageError("--threads must be >= 0; got " + std::to_string(threads));
   return r;

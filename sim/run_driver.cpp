@@ -1,10 +1,15 @@
 #include "run_driver.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +22,7 @@
 #include "error.hpp"
 #include "simulation.hpp"
 #include "stream.hpp"
+#include "trajectory.hpp"
 
 namespace gs::sim {
 
@@ -88,10 +94,19 @@ struct Intervals {
 };
 
 Intervals intervals(const Simulation& sim, const OutputSchedule& schedule) {
+  // In doubles first: a strain of 1e300, or a step of 1e-300, must not overflow the counts.
+  constexpr double most_steps = 1e13;  // about a year of a small run
   const double strain_per_step = sim.scales().shear_rate * sim.scales().dt;
-  auto every = [&](double strain) { return std::max<std::int64_t>(1, std::llround(strain / strain_per_step)); };
-  return {std::llround(std::ceil(sim.parameters().strain / strain_per_step - 1e-9)), every(schedule.frame_every),
-          every(schedule.observe_every), every(schedule.checkpoint_every)};
+  const double total = std::ceil(sim.parameters().strain / strain_per_step - 1e-9);
+  if (!(total >= 1.0 && total <= most_steps))
+    throw ParameterError("strain", "a run of strain " + show(sim.parameters().strain) + " at " +
+                                       show(strain_per_step) + " strain per step (gamma-dot dt) would take " +
+                                       show(total) + " steps; it must take between 1 and 1e13");
+  auto every = [&](double strain) {
+    return static_cast<std::int64_t>(std::llround(std::clamp(strain / strain_per_step, 1.0, total)));
+  };
+  return {static_cast<std::int64_t>(total), every(schedule.frame_every), every(schedule.observe_every),
+          every(schedule.checkpoint_every)};
 }
 
 /// Steps in batches up to the next output (or at most 256, for the progress bar): one parallel
@@ -122,15 +137,90 @@ std::string step_to_the_end(Simulation& sim, StreamWriter& writer, const Interva
 
 }  // namespace
 
-Frame read_init_frame(const std::string& spec) {
-  std::string path = spec;
-  long wanted = -1;
+namespace {
+
+/// Splits FILE[:FRAME]; frame −1 is the last. Throws UsageError for a frame that is not a
+/// non-negative integer.
+std::pair<std::string, long> split_init(const std::string& spec) {
   const auto colon = spec.rfind(':');
-  if (colon != std::string::npos && colon + 1 < spec.size() &&
-      spec.find_first_not_of("0123456789-", colon + 1) == std::string::npos) {
-    path = spec.substr(0, colon);
-    wanted = std::stol(spec.substr(colon + 1));
+  if (colon == std::string::npos || colon + 1 >= spec.size() ||
+      spec.find_first_not_of("0123456789-+", colon + 1) != std::string::npos)
+    return {spec, -1};
+  const std::string text = spec.substr(colon + 1);
+  errno = 0;
+  char* end = nullptr;
+  const long long frame = std::strtoll(text.c_str(), &end, 10);
+  if (*end != '\0' || errno == ERANGE || frame < 0 || frame > std::numeric_limits<long>::max())
+    throw UsageError("--init " + spec + ": the frame must be an index >= 0; got '" + text + "'");
+  return {spec.substr(0, colon), static_cast<long>(frame)};
+}
+
+/// An exclusive lock on a run's journal, taken before anything is truncated, so that a second
+/// gs-sim on the same output stops at once instead of writing into the first one's files.
+class JournalLock {
+ public:
+  explicit JournalLock(const std::string& journal) {
+    m_created = !std::filesystem::exists(journal);
+    m_fd = ::open(journal.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (m_fd < 0) throw InputError("cannot open " + journal + " for writing: " + std::strerror(errno));
+    if (::flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      ::close(m_fd);
+      m_fd = -1;
+      if (error == EWOULDBLOCK)
+        throw InputError(journal + " is locked: another gs-sim is writing this output");
+      throw InputError("cannot lock " + journal + ": " + std::strerror(error));
+    }
   }
+  ~JournalLock() {
+    if (m_fd >= 0) ::close(m_fd);
+  }
+  /// Whether the journal did not exist before this run.
+  bool created() const { return m_created; }
+  JournalLock(const JournalLock&) = delete;
+  JournalLock& operator=(const JournalLock&) = delete;
+
+ private:
+  int m_fd = -1;
+  bool m_created = false;
+};
+
+/// Throws UsageError for a parameter given on the command line that differs from the run's.
+void check_given(const Parameters& given, const RunParameters& run, const std::string& what) {
+  for (const ParameterRow& row : run_parameter_table()) {
+    const auto it = given.find(std::string(row.key));
+    if (it == given.end()) continue;
+    RunParameters probe = run;
+    set_from_text(row, probe, it->second);
+    if (text_of(row, probe) != text_of(row, run))
+      throw UsageError("--" + flag_of(row.key) + " " + it->second + " differs from " + what + "'s " +
+                       text_of(row, run) + "; " + what + " keeps its own");
+  }
+}
+
+/// The parameters of a run from `start`: its number of grains and diameters are the frame's.
+SimParameters from_frame(SimParameters p, const Frame& start, const Parameters& given) {
+  for (const char* key : {"diameter_min", "diameter_max"})
+    if (given.count(key))
+      throw UsageError("--" + flag_of(key) + " does not apply with --init: the radii are the frame's");
+  if (const auto it = given.find("grains"); it != given.end() && std::to_string(start.size()) != it->second)
+    throw UsageError("--grains " + it->second + " differs from the " + std::to_string(start.size()) +
+                     " grains of the --init frame");
+  p.grains = static_cast<std::int64_t>(start.size());
+  if (!start.radius.empty()) {
+    const auto [low, high] = std::minmax_element(start.radius.begin(), start.radius.end());
+    p.diameter_min = 2.0 * *low;
+    p.diameter_max = 2.0 * *high;
+  }
+  return p;
+}
+
+}  // namespace
+
+std::string init_path(const std::string& spec) { return split_init(spec).first; }
+
+Frame read_init_frame(const std::string& spec) {
+  const auto [path, wanted] = split_init(spec);
   auto reader = open_reader(path);
   std::optional<Frame> last;
   long index = 0;
@@ -147,6 +237,67 @@ Frame read_init_frame(const std::string& spec) {
   return *last;
 }
 
+namespace {
+
+/// A run ready to step: its simulation, its journal writer and its output schedule.
+struct Started {
+  std::optional<Simulation> sim;
+  std::unique_ptr<StreamWriter> writer;
+  OutputSchedule schedule;
+};
+
+Started resume(const RunRequest& request, const std::string& journal, const std::string& checkpoint) {
+  if (!std::filesystem::exists(checkpoint)) throw InputError("cannot resume: no checkpoint " + checkpoint);
+  Started s;
+  std::vector<std::int64_t> extra;
+  s.sim.emplace(Simulation::load_checkpoint(checkpoint, extra));
+  if (extra.size() != 1) throw InputError(checkpoint + ": corrupt checkpoint schedule");
+  // The schedule is the journal's, as the run began.
+  s.schedule = RunParameters::from_parameters(StreamReader(journal).parameters()).output;
+  check_given(request.given, RunParameters{s.sim->parameters(), s.schedule}, "the resumed run");
+  intervals(*s.sim, s.schedule);  // refuses a run that cannot be counted, before any change
+  truncate_stream(journal, static_cast<std::uint64_t>(extra[0]));
+  s.writer = std::make_unique<StreamWriter>(journal, Parameters{}, true);
+  return s;
+}
+
+Started start(const RunRequest& request, const std::string& journal) {
+  Started s;
+  s.schedule = request.parameters.output;
+  if (request.init.empty()) {
+    s.sim.emplace(request.parameters.physics);
+  } else {
+    Frame first;
+    try {
+      first = read_init_frame(request.init);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--init: ") + e.what());
+    }
+    s.sim.emplace(from_frame(request.parameters.physics, first, request.given), first);
+  }
+  intervals(*s.sim, s.schedule);  // refuses a run that cannot be counted, before any output
+  Parameters header = RunParameters{s.sim->parameters(), s.schedule}.to_parameters();
+  for (const auto& [k, v] : request.provenance) header[k] = v;
+  header["init"] = request.init.empty() ? "random contact-free deposition" : request.init;
+  header["time_step_absolute"] = show(s.sim->scales().dt);
+  header["collision_time"] = show(s.sim->scales().collision_time);
+  s.writer = std::make_unique<StreamWriter>(journal, header);
+  s.writer->write(s.sim->frame());
+  s.writer->write(s.sim->observe());
+  return s;
+}
+
+/// Refuses a --summary file that could not be written, before the run rather than after it.
+void check_writable(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  const std::string directory = parent.empty() ? "." : parent.string();
+  if (std::filesystem::exists(path) ? ::access(path.c_str(), W_OK) != 0 : ::access(directory.c_str(), W_OK) != 0)
+    throw InputError("cannot write --summary file " + path + ": " + std::strerror(errno));
+  if (std::filesystem::is_directory(path)) throw InputError("cannot write --summary file " + path + ": a directory");
+}
+
+}  // namespace
+
 void run(const RunRequest& request) {
   const std::string& output = request.output;
   const bool to_stdout = output == "-";
@@ -154,40 +305,23 @@ void run(const RunRequest& request) {
   const std::string journal = to_stdout ? "-" : archive ? output + ".journal" : output;
   const std::string checkpoint = to_stdout ? "" : output + ".checkpoint";
   if (request.resume && to_stdout) throw UsageError("--resume needs a file --output, not '-'");
-
-  std::optional<Simulation> sim;
-  std::unique_ptr<StreamWriter> writer;
-  OutputSchedule schedule = request.parameters.output;
-  if (request.resume) {
-    if (!std::filesystem::exists(checkpoint)) throw InputError("cannot resume: no checkpoint " + checkpoint);
-    std::vector<std::int64_t> extra;
-    sim.emplace(Simulation::load_checkpoint(checkpoint, extra));
-    if (extra.size() != 1) throw InputError(checkpoint + ": corrupt checkpoint schedule");
-    // The schedule is the journal's, as the run began.
-    schedule = RunParameters::from_parameters(StreamReader(journal).parameters()).output;
-    truncate_stream(journal, static_cast<std::uint64_t>(extra[0]));
-    writer = std::make_unique<StreamWriter>(journal, Parameters{}, true);
-  } else {
-    if (request.init.empty()) {
-      sim.emplace(request.parameters.physics);
-    } else {
-      Frame start;
-      try {
-        start = read_init_frame(request.init);
-      } catch (const InputError& e) {
-        throw InputError(std::string("--init: ") + e.what());
-      }
-      sim.emplace(request.parameters.physics, start);
-    }
-    Parameters header = RunParameters{sim->parameters(), schedule}.to_parameters();
-    for (const auto& [k, v] : request.provenance) header[k] = v;
-    header["init"] = request.init.empty() ? "random contact-free deposition" : request.init;
-    header["time_step_absolute"] = show(sim->scales().dt);
-    header["collision_time"] = show(sim->scales().collision_time);
-    writer = std::make_unique<StreamWriter>(journal, header);
-    writer->write(sim->frame());
-    writer->write(sim->observe());
+  if (!request.init.empty()) refuse_overwriting(init_path(request.init), output);
+  if (!request.summary.empty() && !to_stdout) check_writable(request.summary);
+  std::optional<JournalLock> lock;
+  if (!to_stdout) lock.emplace(journal);
+  Started started;
+  try {
+    if (!request.resume && !request.force && std::filesystem::exists(checkpoint))
+      throw InputError(checkpoint + " exists: " + output + " is a killed run; --resume continues it, "
+                       "--force starts a new run over it");
+    started = request.resume ? resume(request, journal, checkpoint) : start(request, journal);
+  } catch (...) {
+    if (lock && lock->created()) std::filesystem::remove(journal);  // nothing of ours stays
+    throw;
   }
+  auto& sim = started.sim;
+  auto& writer = started.writer;
+  const OutputSchedule& schedule = started.schedule;
   // The start check bounds a binary contact (dt/t_c < 0.419); grains in a dense contact network
   // have faster modes, and sheared dense runs were measured to diverge from about 0.3 on
   // (docs/accuracy.md). Warn, because a run may still be short or dilute enough to survive.

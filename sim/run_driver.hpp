@@ -15,7 +15,11 @@ struct RunRequest {
   std::string init;          ///< FILE[:FRAME] to start from, or empty for a random deposition
   std::string summary;       ///< JSON summary file, or empty
   bool resume = false;       ///< continue from the checkpoint beside `output`
+  bool force = false;        ///< start anew over a killed run's checkpoint and journal
   bool progress = false;     ///< draw a progress bar on stderr
+  /// The parameters the command line set explicitly (key → text), checked against a resumed
+  /// run and against the frame of --init.
+  Parameters given;
   /// Recorded in the journal's header beside the parameters (command line, threads, version).
   Parameters provenance;
 };
@@ -26,5 +30,7 @@ void run(const RunRequest& request);
 
 /// Frame FRAME (default: the last) of FILE[:FRAME]; throws InputError.
 Frame read_init_frame(const std::string& spec);
+/// The FILE of FILE[:FRAME].
+std::string init_path(const std::string& spec);
 
 }  // namespace gs::sim

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <cmath>
 #include <numbers>
 #include <omp.h>
@@ -395,6 +398,34 @@ TEST(Simulation, CheckpointResumesBitForBit) {
   }
   EXPECT_EQ(a.frame(), b.frame());
   EXPECT_EQ(a.observe(), b.observe());
+}
+
+TEST(Simulation, ADamagedCheckpointIsAnErrorNeverAnotherRun) {
+  // A flipped byte anywhere (the parameters, the grains, the list, the checksum itself) and a
+  // cut tail are refused with InputError; the undamaged file loads.
+  SimParameters p;
+  p.grains = 200;
+  Simulation a(p);
+  for (int k = 0; k < 200; ++k) a.step();
+  const std::string path = ::testing::TempDir() + "/gs-damaged.checkpoint";
+  a.save_checkpoint(path, {7});
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  std::vector<std::int64_t> extra;
+  EXPECT_NO_THROW(Simulation::load_checkpoint(path, extra));
+  const std::string damaged = path + ".damaged";
+  for (std::size_t offset : {std::size_t(9), std::size_t(100), bytes.size() / 2, bytes.size() - 30, bytes.size() - 1}) {
+    std::string copy = bytes;
+    copy[offset] = static_cast<char>(copy[offset] ^ 0x10);
+    std::ofstream(damaged, std::ios::binary) << copy;
+    EXPECT_THROW(Simulation::load_checkpoint(damaged, extra), InputError) << "byte " << offset;
+  }
+  std::ofstream(damaged, std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+  EXPECT_THROW(Simulation::load_checkpoint(damaged, extra), InputError);
 }
 
 TEST(ContactLaw, TotalForceCoulombLimitLetsAPulledContactSlideFreely) {
