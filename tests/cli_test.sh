@@ -164,6 +164,49 @@ expect divergence-names-step grep -q 'diverged at step' div.err
 "$analyze" info diverged.h5 >div.txt 2>&1
 expect divergence-keeps-frames grep -q '^frames  *[1-9]' div.txt
 
+# Nothing already written is lost (docs/reliability.md).
+"$sim" -N 150 --strain 0.1 --frame-every 0.02 -q -o keep.gs
+cp keep.gs keep.orig
+check cat-onto-input 2 "$analyze" cat keep.gs -o keep.gs
+expect cat-onto-input-keeps cmp -s keep.gs keep.orig
+ln -sf keep.gs alias.gs
+check tessellate-onto-input-alias 2 "$analyze" tessellate keep.gs -o alias.gs
+expect tessellate-onto-input-keeps cmp -s keep.gs keep.orig
+"$analyze" pack keep.gs -o keep.h5
+cp keep.h5 keep.h5.orig
+check export-onto-input 2 "$analyze" export keep.h5 -o keep.h5
+expect export-onto-input-keeps cmp -s keep.h5 keep.h5.orig
+check sim-onto-init 2 "$sim" --init keep.gs --strain 0.05 -q -o keep.gs
+expect sim-onto-init-keeps cmp -s keep.gs keep.orig
+if [ -e /dev/full ]; then
+  check info-to-full-stdout 1 sh -c "\"$analyze\" info keep.h5 >/dev/full"
+  check cat-to-full-stdout 1 sh -c "\"$analyze\" cat keep.h5 >/dev/full"
+fi
+check huge-strain 2 "$sim" -N 150 --strain 1e300 -o huge.gs
+check tiny-inertial 2 "$sim" -N 150 -I 1e-300 -o tiny.gs
+check tiny-time-step 2 "$sim" -N 150 --time-step 1e-300 -o tiny.gs
+expect no-litter-of-refused-runs test ! -e huge.gs -a ! -e tiny.gs
+"$sim" -N 150 --strain 0.05 --frame-every 1e20 -q -o sparse.gs
+expect frame-every-huge-two-frames sh -c "\"$analyze\" info sparse.gs | grep -q 'frames *2$'"
+check init-negative-frame 2 "$sim" --init keep.gs:-5 --strain 0.05 -q -o init2.gs
+check init-huge-frame 2 "$sim" --init keep.gs:99999999999999999999 --strain 0.05 -q -o init2.gs
+check init-other-grains 2 "$sim" --init keep.gs --grains 300 --strain 0.05 -q -o init2.gs
+check init-diameters 2 "$sim" --init keep.gs --diameter-min 0.5 --strain 0.05 -q -o init2.gs
+check unwritable-summary 1 "$sim" -N 150 --strain 0.05 -q -o summ.gs --summary /nonexistent/s.json
+expect unwritable-summary-before-the-run test ! -e summ.gs
+# A killed run is not overwritten by a fresh one, and not by a second one running beside it.
+(exec "$sim" -N 3000 --strain 50 --checkpoint-every 0.001 -q -o busy.h5) &
+busy=$!
+for _ in $(seq 50); do [ -e busy.h5.checkpoint ] && break; sleep 0.1; done
+check second-run-same-output 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5
+kill -9 "$busy" 2>/dev/null
+wait "$busy" 2>/dev/null
+check fresh-over-killed-run 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5
+expect killed-run-kept test -e busy.h5.checkpoint -a -e busy.h5.journal
+check resume-other-strain 2 "$sim" --resume --strain 7 -q -o busy.h5
+check force-over-killed-run 0 "$sim" -N 150 --strain 0.05 -q -o busy.h5 --force
+expect force-cleans-up test -e busy.h5 -a ! -e busy.h5.checkpoint
+
 # kill -9 at a random moment, then --resume: the same bytes as an uninterrupted run.
 mkdir -p ref killed
 args=(-N 400 --strain 3 --checkpoint-every 0.1 --frame-every 0.25 --threads 2 -q -o run.h5)
