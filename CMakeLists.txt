@@ -5,6 +5,7 @@ option(GS_BUILD_TESTS "Build the test suites" ON)
 option(GS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(GS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(GS_NATIVE "Compile the simulator engine for this machine's processor (-march=native)" ON)
+option(GS_FUZZ "Build the libFuzzer targets (clang; tests/fuzz/run_fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -20,6 +21,13 @@ target_compile_options(gs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 if(GS_SANITIZE)
   target_compile_options(gs_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(gs_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(GS_FUZZ)
+  # Coverage for the fuzzer and both sanitizers on everything it links; an error is a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -325,10 +325,23 @@ StreamReader::Got StreamReader::read_record(RecordTag& tag, std::vector<unsigned
     m_problem = "corrupt record header (CRC mismatch)" + at;
     return Got::damaged;
   }
-  payload.resize(length);
+  // The payload is read in pieces, the buffer growing with what arrives: a damaged length
+  // (a header that a writer got wrong) must end the stream, not allocate what it claims.
+  constexpr std::uint64_t piece = std::uint64_t(1) << 26;
+  payload.clear();
+  for (std::uint64_t done = 0; done < length;) {
+    const std::uint64_t want = std::min(piece, length - done);
+    payload.resize(static_cast<std::size_t>(done + want));
+    const std::size_t n = std::fread(payload.data() + done, 1, static_cast<std::size_t>(want), m_file);
+    done += n;
+    if (n != want) {
+      m_problem = "stream truncated inside a record (" + std::to_string(done) + " of " +
+                  std::to_string(length) + " payload bytes)" + at;
+      return Got::damaged;
+    }
+  }
   std::uint32_t payload_crc = 0;
-  if (std::fread(payload.data(), 1, length, m_file) != length ||
-      std::fread(&payload_crc, 4, 1, m_file) != 1) {
+  if (std::fread(&payload_crc, 4, 1, m_file) != 1) {
     m_problem = "stream truncated inside a record" + at;
     return Got::damaged;
   }
@@ -339,7 +352,22 @@ StreamReader::Got StreamReader::read_record(RecordTag& tag, std::vector<unsigned
   tag = static_cast<RecordTag>(t);
   m_good_bytes += 20 + length;
   ++m_records;
-  return tag == RecordTag::end ? Got::end : Got::record;
+  if (tag != RecordTag::end) return Got::record;
+  // The end record counts the records before it, and nothing follows it.
+  std::uint64_t counted = 0;
+  if (payload.size() != 8 || (std::memcpy(&counted, payload.data(), 8), counted != m_records - 1)) {
+    m_problem = "the end-of-stream record does not count the " + std::to_string(m_records - 1) +
+                " records before it" + at;
+    return Got::damaged;
+  }
+  std::uint64_t trailing = 0;
+  for (int c; (c = std::fgetc(m_file)) != EOF;) ++trailing;
+  if (trailing > 0) {
+    m_problem = std::to_string(trailing) + " bytes after the end-of-stream record at byte " +
+                std::to_string(m_good_bytes) + " (another stream appended?)";
+    return Got::damaged;
+  }
+  return Got::end;
 }
 
 std::optional<Record> StreamReader::next() {

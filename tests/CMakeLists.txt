@@ -31,6 +31,20 @@ gs_test(test_analysis unit test_analysis.cpp)
 gs_test(test_structure unit test_structure.cpp)
 gs_test(test_laws unit test_laws.cpp)
 
+# The fuzz targets (tests/fuzz/; tests/fuzz/run_fuzz.sh builds them with libFuzzer and fuzzes):
+# here each runs over its committed corpus, as a unit test, without a fuzzing compiler.
+foreach(target stream archive checkpoint)
+  add_executable(fuzz_${target}_corpus fuzz/fuzz_${target}.cpp fuzz/corpus_main.cpp)
+  target_link_libraries(fuzz_${target}_corpus PRIVATE gs_engine)
+  add_test(NAME fuzz.${target}_corpus COMMAND fuzz_${target}_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+  set_tests_properties(fuzz.${target}_corpus PROPERTIES LABELS unit TIMEOUT 300)
+  if(GS_FUZZ)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE gs_engine)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
+
 # Benchmarks print their figures; they are not tests (docs/performance.md).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
