@@ -1,5 +1,11 @@
 #include "archive.hpp"
 
+#include <csignal>
+
+#include <cstring>
+
+#include <cerrno>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -76,7 +82,7 @@ void read_rows(hid_t dataset, Type type, hsize_t start, hsize_t count, void* out
   h5::Handle memory(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
                     H5Sclose, what + ": cannot create memory space");
   h5::check(H5Dread(dataset, memory_type(type), memory.get(), space.get(), H5P_DEFAULT, out),
-            what + ": read failed");
+            what + ": cannot be read (damaged data: its checksum or its compression fails)");
 }
 
 }  // namespace
@@ -101,9 +107,30 @@ std::vector<hsize_t> resolve_shape(std::string_view shape, hsize_t frames, hsize
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+
+/// Removes the temporaries of earlier writers of `target` whose process is gone (killed during
+/// their final write): `.NAME.tmpPID` beside it, PID no longer running.
+void remove_stale_temporaries(const std::filesystem::path& target) {
+  const auto directory = target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
+  const std::string prefix = "." + target.filename().string() + ".tmp";
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH)
+      std::filesystem::remove(entry.path(), error);
+  }
+}
+
+}  // namespace
+
 ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& parameters)
     : m_path(path) {
   const auto target = std::filesystem::path(path);
+  remove_stale_temporaries(target);
   m_temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" +
                                     std::to_string(::getpid())))
                .string();
@@ -147,8 +174,9 @@ void ArchiveWriter::create_series(Series series) {
     set.inner.assign(dims.begin() + 1, dims.end());
     std::vector<hsize_t> max_dims = dims, chunk = dims;
     max_dims[0] = H5S_UNLIMITED;
-    // Chunk per frame for per-grain data; scalar series and contact rows in larger blocks.
-    chunk[0] = set.inner.empty() ? (d.series == Series::contact ? 8192 : 256) : 1;
+    // Chunk per frame for per-grain data; contact rows (pairs included) and scalar series in
+    // blocks of many rows (a chunk per contact made /contacts/pair larger than its data).
+    chunk[0] = d.series == Series::contact ? 8192 : set.inner.empty() ? 256 : 1;
     for (auto& c : chunk) c = std::max<hsize_t>(c, 1);
     h5::Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),
                      H5Sclose, path + ": cannot create dataspace");
@@ -157,6 +185,8 @@ void ArchiveWriter::create_series(Series series) {
               path + ": cannot set chunks");
     h5::check(H5Pset_shuffle(dcpl.get()), path + ": cannot set shuffle");
     h5::check(H5Pset_deflate(dcpl.get(), 1), path + ": cannot set deflate");
+    // A checksum of every chunk: a flipped byte is a read error, not a wrong number.
+    h5::check(H5Pset_fletcher32(dcpl.get()), path + ": cannot set the checksum");
     // No modification times: the same content gives the same bytes (resumed runs compare so).
     h5::check(H5Pset_obj_track_times(dcpl.get(), 0), path + ": cannot disable times");
     h5::Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link properties");
@@ -218,6 +248,10 @@ void ArchiveWriter::write(const Frame& frame) {
       h5::Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, path + ": no dataspace");
       h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
       h5::check(H5Pset_obj_track_times(dcpl.get(), 0), path + ": cannot disable times");
+      if (n > 0) {  // one chunk, for its checksum
+        h5::check(H5Pset_chunk(dcpl.get(), 1, &n), path + ": cannot set chunks");
+        h5::check(H5Pset_fletcher32(dcpl.get()), path + ": cannot set the checksum");
+      }
       h5::Handle set(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(), H5P_DEFAULT,
                                 dcpl.get(), H5P_DEFAULT),
                      H5Dclose, m_temp + ": cannot create dataset " + path);
@@ -288,9 +322,24 @@ void ArchiveWriter::write(const Observables& o) {
 
 void ArchiveWriter::close() {
   if (!m_file) return;
+  errno = 0;
   m_sets.clear();
-  h5::check(H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL), m_temp + ": flush failed");
-  m_file.reset();
+  const herr_t flushed = H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL);
+  const int write_error = errno;
+  if (flushed < 0 || write_error == ENOSPC || write_error == EFBIG || write_error == EIO ||
+      write_error == EDQUOT) {
+    m_file.reset();
+    std::remove(m_temp.c_str());
+    throw InputError("cannot write " + m_path + " (via " + m_temp + "): " +
+                     (write_error ? std::strerror(write_error) : "HDF5 flush failed"));
+  }
+  const herr_t closed = H5Fclose(m_file.get());
+  m_file = h5::Handle();  // closed above, or left to the library: no second close
+  if (closed < 0) {
+    std::remove(m_temp.c_str());
+    throw InputError("cannot write " + m_path + " (via " + m_temp + "): " +
+                     (errno ? std::strerror(errno) : "HDF5 close failed"));
+  }
   std::error_code error;
   std::filesystem::rename(m_temp, m_path, error);
   if (error) {

@@ -4,6 +4,18 @@
 
 namespace gs::h5 {
 
+namespace {
+/// HDF5 closes what is still open at exit. After a close that failed (a full disk under an
+/// archive being written) its file object is left half closed, and that second close at exit
+/// crashes (HDF5 1.10). Every file here is closed by its Handle, and a failed one's temporary
+/// is removed by its writer, so the library's exit handler has nothing left to do: it is not
+/// registered (this must precede every other HDF5 call, hence a static initialiser).
+const bool no_exit_handler = [] {
+  H5dont_atexit();
+  return true;
+}();
+}  // namespace
+
 Handle::Handle(hid_t id, Closer closer, const std::string& what) : m_id(id), m_closer(closer) {
   if (id < 0) throw InputError(what);
 }

@@ -207,6 +207,35 @@ check resume-other-strain 2 "$sim" --resume --strain 7 -q -o busy.h5
 check force-over-killed-run 0 "$sim" -N 150 --strain 0.05 -q -o busy.h5 --force
 expect force-cleans-up test -e busy.h5 -a ! -e busy.h5.checkpoint
 
+# A full disk (a file-size limit, with SIGXFSZ ignored so that writes fail with EFBIG): one line,
+# exit 1, no crash, nothing half-written left under the output's name.
+"$sim" -N 600 --strain 0.3 --frame-every 0.02 -q -o fat.gs
+full() { bash -c 'trap "" XFSZ; ulimit -f 100; exec "$@"' full "$@"; }
+check full-disk-pack 1 full "$analyze" pack fat.gs -o fat.h5
+check full-disk-tessellate 1 full "$analyze" tessellate fat.gs -o fat-tess.h5
+expect full-disk-no-archive test ! -e fat.h5 -a ! -e fat-tess.h5
+expect full-disk-no-temporaries sh -c '! ls -a | grep -q "^\.fat.*tmp"'
+check full-disk-export-contacts 1 "$analyze" export fat.gs -o /dev/null --contacts /dev/full
+check full-disk-export 1 "$analyze" export fat.gs -o /dev/full
+check full-disk-summary 1 "$sim" -N 150 --strain 0.05 -q -o summary-full.gs --summary /dev/full
+check full-disk-run 1 full "$sim" -N 600 --strain 0.3 --frame-every 0.02 -q -o full-run.h5
+expect full-disk-run-resumable test -e full-run.h5.checkpoint -a -e full-run.h5.journal
+# A stale temporary of a writer that was killed is removed by the next writer of that name.
+: >.fat2.h5.tmp999999
+"$analyze" pack keep.gs -o fat2.h5
+expect stale-temporary-removed test ! -e .fat2.h5.tmp999999
+# A flipped byte in an archive's data is an error (Fletcher-32 checksums), not a wrong number.
+cp keep.h5 flipped.h5
+/usr/bin/python3 -c "
+import h5py
+with h5py.File('flipped.h5', 'r') as f:
+    c = f['particles/disks/position/value'].id.get_chunk_info(1)
+with open('flipped.h5', 'r+b') as g:
+    g.seek(c.byte_offset + c.size // 2); b = g.read(1); g.seek(-1, 1); g.write(bytes([b[0] ^ 0x20]))
+"
+check flipped-archive-byte 1 "$analyze" cat flipped.h5 -o flipped.gs
+expect flipped-names-dataset grep -q 'position/value' err.txt
+
 # kill -9 at a random moment, then --resume: the same bytes as an uninterrupted run.
 mkdir -p ref killed
 args=(-N 400 --strain 3 --checkpoint-every 0.1 --frame-every 0.25 --threads 2 -q -o run.h5)

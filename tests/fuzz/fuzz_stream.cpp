@@ -2,8 +2,8 @@
 // problem() or an InputError, never a crash, a hang or another exception; every frame it
 // yields must pass validation. A stream's records carry CRC-32s, which reject almost every
 // mutation at once; so for inputs whose first byte is even (a stream begins with an odd 'G')
-// the target drops that byte and rewrites every record's checksums after the mutation (as a faulty writer would produce them), which lets the fuzzer
-// reach the decoders behind the checks.
+// the target drops that byte and rewrites every record's checksums after the mutation, as a
+// faulty writer would produce them, which lets the fuzzer reach the decoders behind the checks.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
