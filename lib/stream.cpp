@@ -1,5 +1,7 @@
 #include "stream.hpp"
 
+#include <sys/stat.h>
+
 #include <unistd.h>
 
 #include <array>
@@ -279,6 +281,11 @@ StreamReader::StreamReader(const std::string& path) : m_name(path == "-" ? "stdi
     m_file = std::fopen(path.c_str(), "rb");
     if (!m_file) throw InputError("cannot open " + path + ": " + system_error());
   }
+  struct stat info {};
+  if (::fstat(fileno(m_file), &info) == 0 && S_ISREG(info.st_mode)) {
+    m_size_known = true;
+    m_file_size = static_cast<std::uint64_t>(info.st_size);
+  }
   char magic[8];
   std::uint32_t version[2];
   if (std::fread(magic, 1, 8, m_file) != 8 || std::memcmp(magic, stream_magic, 8) != 0)
@@ -327,7 +334,11 @@ StreamReader::Got StreamReader::read_record(RecordTag& tag, std::vector<unsigned
   }
   // The payload is read in pieces, the buffer growing with what arrives: a damaged length
   // (a header that a writer got wrong) must end the stream, not allocate what it claims.
-  constexpr std::uint64_t piece = std::uint64_t(1) << 26;
+  if (m_size_known && length > m_file_size - std::min(m_file_size, m_good_bytes + 16)) {
+    m_problem = "record claims " + std::to_string(length) + " payload bytes, more than the file holds" + at;
+    return Got::damaged;
+  }
+  constexpr std::uint64_t piece = std::uint64_t(1) << 20;
   payload.clear();
   for (std::uint64_t done = 0; done < length;) {
     const std::uint64_t want = std::min(piece, length - done);

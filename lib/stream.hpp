@@ -74,6 +74,8 @@ class StreamReader final : public TrajectoryReader {
   std::FILE* m_file = nullptr;
   Parameters m_parameters;
   std::string m_problem;
+  bool m_size_known = false;     ///< a regular file, whose size bounds every record
+  std::uint64_t m_file_size = 0;
   bool m_done = false;
   std::uint64_t m_records = 0;
   std::uint64_t m_good_bytes = 0;
