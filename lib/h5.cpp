@@ -133,6 +133,8 @@ std::string read_string_attribute(hid_t loc, const std::string& name) {
   if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
     throw InputError("attribute " + name + " is not a fixed-length string");
   const std::size_t size = H5Tget_size(type.get());
+  if (size == 0 || size > (std::size_t(1) << 24))
+    throw InputError("attribute " + name + " has a damaged size (" + std::to_string(size) + " bytes)");
   std::string value(size, '\0');
   Handle memtype = fixed_string_type(size);
   check(H5Aread(attr.get(), memtype.get(), value.data()), "cannot read attribute " + name);
@@ -144,7 +146,9 @@ std::vector<int> read_int_attribute(hid_t loc, const std::string& name) {
   Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "missing attribute " + name);
   Handle space(H5Aget_space(attr.get()), H5Sclose, "cannot get space of attribute " + name);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  std::vector<int> values(static_cast<std::size_t>(n < 0 ? 0 : n));
+  if (n < 0 || n > (1 << 16))
+    throw InputError("attribute " + name + " has a damaged size (" + std::to_string(n) + " values)");
+  std::vector<int> values(static_cast<std::size_t>(n));
   check(H5Aread(attr.get(), H5T_NATIVE_INT, values.data()), "cannot read attribute " + name);
   return values;
 }
@@ -156,6 +160,9 @@ std::vector<std::string> attribute_names(hid_t loc) {
   for (hsize_t k = 0; k < info.num_attrs; ++k) {
     const ssize_t size =
         H5Aget_name_by_idx(loc, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (size < 0 || size > (1 << 16))
+      throw InputError("attribute " + std::to_string(k) + " has a damaged name (length " +
+                       std::to_string(size) + ")");
     std::string name(static_cast<std::size_t>(size), '\0');
     H5Aget_name_by_idx(loc, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1,
                        H5P_DEFAULT);

@@ -203,6 +203,17 @@ StreamWriter::StreamWriter(const std::string& path, const Parameters& parameters
     m_file = std::fopen(path.c_str(), append ? "ab" : "wb");
     if (!m_file) throw InputError("cannot open " + path + " for writing: " + system_error());
   }
+  try {
+    start(path, parameters, append);
+  } catch (...) {
+    // A constructor that throws runs no destructor: the file is closed here.
+    if (m_file != stdout) std::fclose(m_file);
+    m_file = nullptr;
+    throw;
+  }
+}
+
+void StreamWriter::start(const std::string& path, const Parameters& parameters, bool append) {
   if (append) {
     m_bytes = static_cast<std::uint64_t>(std::ftell(m_file));
     StreamReader existing(path);
@@ -281,6 +292,17 @@ StreamReader::StreamReader(const std::string& path) : m_name(path == "-" ? "stdi
     m_file = std::fopen(path.c_str(), "rb");
     if (!m_file) throw InputError("cannot open " + path + ": " + system_error());
   }
+  try {
+    read_header();
+  } catch (...) {
+    // A constructor that throws runs no destructor: the file is closed here.
+    if (m_file != stdin) std::fclose(m_file);
+    m_file = nullptr;
+    throw;
+  }
+}
+
+void StreamReader::read_header() {
   struct stat info {};
   if (::fstat(fileno(m_file), &info) == 0 && S_ISREG(info.st_mode)) {
     m_size_known = true;

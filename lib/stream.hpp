@@ -44,6 +44,8 @@ class StreamWriter final : public TrajectoryWriter {
   std::uint64_t flush();
 
  private:
+  /// The header, or the count of an existing stream to append to (the part that may throw).
+  void start(const std::string& path, const Parameters& parameters, bool append);
   void put_record(RecordTag tag, const std::vector<unsigned char>& payload);
   std::string m_path;
   std::FILE* m_file = nullptr;
@@ -69,6 +71,8 @@ class StreamReader final : public TrajectoryReader {
 
  private:
   enum class Got { record, end, damaged };
+  /// Magic, version and the parameters record (the constructor's part that may throw).
+  void read_header();
   Got read_record(RecordTag& tag, std::vector<unsigned char>& payload);
   std::string m_name;
   std::FILE* m_file = nullptr;

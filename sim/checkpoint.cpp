@@ -46,7 +46,7 @@ class Binary {
   void get(std::vector<T>& v) {
     std::uint64_t n = 0;
     get(n);
-    if (n > (std::uint64_t(1) << 34)) throw InputError(m_path + ": corrupt checkpoint");
+    if (n > remaining() / sizeof(T)) throw InputError(m_path + ": corrupt checkpoint (an array longer than the file)");
     v.resize(n);
     m_file.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
     if (!m_file) throw InputError(m_path + ": truncated checkpoint");
@@ -54,13 +54,21 @@ class Binary {
   void get(std::string& s) {
     std::uint64_t n = 0;
     get(n);
-    if (n > (1u << 20)) throw InputError(m_path + ": corrupt checkpoint");
+    if (n > (1u << 20) || n > remaining()) throw InputError(m_path + ": corrupt checkpoint (a text longer than the file)");
     s.resize(n);
     m_file.read(s.data(), static_cast<std::streamsize>(n));
     if (!m_file) throw InputError(m_path + ": truncated checkpoint");
   }
 
  private:
+  /// Bytes left to read (what a length read from the file may claim at most).
+  std::uint64_t remaining() {
+    const auto here = m_file.tellg();
+    m_file.seekg(0, std::ios::end);
+    const auto end = m_file.tellg();
+    m_file.seekg(here);
+    return here < 0 || end < here ? 0 : static_cast<std::uint64_t>(end - here);
+  }
   std::iostream& m_file;
   const std::string& m_path;
 };

@@ -152,3 +152,18 @@ TEST(Frame, ValidateNamesTheOffendingParticle) {
   f.velocity[2].y = INFINITY;
   EXPECT_THROW(f.validate(), InputError);
 }
+
+TEST(Stream, ARefusedFileIsClosedAgain) {
+  // A reader whose constructor throws (not a stream) must not keep the file open: a process
+  // that tries many files (a fuzzer, a batch over a directory) would run out of descriptors.
+  const std::string path = ::testing::TempDir() + "/gs-not-a-stream.bin";
+  std::ofstream(path) << "not a granshear stream at all";
+  auto open_files = [] {
+    std::size_t n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) n += entry.exists() ? 1 : 0;
+    return n;
+  };
+  const std::size_t before = open_files();
+  for (int k = 0; k < 200; ++k) EXPECT_THROW(StreamReader{path}, InputError);
+  EXPECT_EQ(open_files(), before);
+}
