@@ -39,6 +39,15 @@ Json fit_json(const ExponentialFit& f) {
       .text("verdict", f.verdict);
 }
 
+void require_positive(const std::string& flag, double value) {
+  if (!(value > 0 && std::isfinite(value))) throw UsageError(flag + " must be > 0 and finite; got " + show(value));
+}
+
+void require_strain(const po::variables_map& vm, double from_strain) {
+  if (vm.count("from-strain") && !std::isfinite(from_strain))
+    throw UsageError("--from-strain must be finite; got " + show(from_strain));
+}
+
 void print_fit(std::ostream& out, const std::string& name, const ExponentialFit& f) {
   out << std::setprecision(5);
   if (f.holds)
@@ -107,6 +116,8 @@ int laws(int argc, char** argv) {
   for (const auto& in : inputs) {
     const bool report = in.size() > 5 && in.compare(in.size() - 5, 5, ".json") == 0;
     runs.push_back(report ? rheology_from_report(in) : measure_rheology(in));
+    if (!std::isfinite(runs.back().cohesion_number) || !std::isfinite(runs.back().inertial_number))
+      throw InputError(in + ": no imposed I or eta: the run cannot be grouped for the laws");
   }
   const std::vector<LawFit> fits = fit_laws(runs, max_chi2);
   if (vm.count("json")) {
@@ -187,7 +198,10 @@ int tessellate(int argc, char** argv) {
       writer->write(*frame);
     }
   }
-  if (writer) writer->close();
+  if (writer) {
+    if (!reader->problem().empty()) writer->note_incomplete(reader->source() + ": " + reader->problem());
+    writer->close();
+  }
   report_tail(*reader);
   if (frames == 0) throw InputError(reader->source() + ": no frame to tessellate");
   mean_nu /= double(frames);
@@ -237,6 +251,11 @@ int correlate(int argc, char** argv) {
     return exit_ok;
   if (method != "fft" && method != "direct" && method != "grains")
     throw UsageError("--method must be fft, direct or grains; got '" + method + "'");
+  require_positive("--spacing", spacing);
+  require_positive("--max-radius", max_radius);
+  if (vm.count("fit-min") && !(fit_min >= 0 && std::isfinite(fit_min)))
+    throw UsageError("--fit-min must be >= 0 and finite; got " + show(fit_min));
+  require_strain(vm, from_strain);
   const bool grains = method == "grains";
   if (grains && !vm.count("spacing")) spacing = 0.1;
   auto reader = open_reader(input);
@@ -299,7 +318,7 @@ int correlate(int argc, char** argv) {
 int persistence(int argc, char** argv) {
   po::options_description options("options");
   std::vector<std::string> inputs;
-  std::size_t max_lag = 0;
+  long max_lag = 0;
   double floor = 0.05, from_strain = -INFINITY;
   options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs ('-' = stdin)")(
       "max-lag", po::value(&max_lag), "largest lag in frames (default: half the frames)")(
@@ -314,11 +333,14 @@ int persistence(int argc, char** argv) {
                          "fit; with several runs, a check that their curves collapse.",
              options, positional, vm))
     return exit_ok;
+  if (max_lag < 0) throw UsageError("--max-lag must be >= 0 (0: half the frames); got " + std::to_string(max_lag));
+  if (!(floor > 0 && floor < 1)) throw UsageError("--floor must be in (0, 1); got " + show(floor));
+  require_strain(vm, from_strain);
   std::vector<ContactPersistence> curves;
   std::vector<std::string> names;
   for (const auto& in : inputs) {
     auto reader = open_reader(in);
-    ContactPersistence p(max_lag);
+    ContactPersistence p(static_cast<std::size_t>(max_lag));
     while (auto record = reader->next())
       if (const auto* f = std::get_if<Frame>(&*record)) {
         f->validate();

@@ -143,6 +143,7 @@ int pack(int argc, char** argv) {
   auto reader = open_reader(input);
   auto writer = open_writer(output, Format::archive, reader->parameters());
   copy_records(*reader, *writer, 0, std::numeric_limits<long>::max());
+  if (!reader->problem().empty()) writer->note_incomplete(reader->source() + ": " + reader->problem());
   writer->close();
   report_tail(*reader);
   return exit_ok;

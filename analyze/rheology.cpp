@@ -34,6 +34,18 @@ Rheology steady_rheology(const std::vector<Observables>& o, double inertial_numb
   Rheology r;
   if (o.size() < 16)
     throw InputError("only " + std::to_string(o.size()) + " observable samples; rheology needs at least 16");
+  for (std::size_t k = 0; k < o.size(); ++k) {
+    const Observables& x = o[k];
+    const char* bad = !std::isfinite(x.pressure)         ? "sigma_yy"
+                      : !std::isfinite(x.stress[1])      ? "sigma_xy"
+                      : !std::isfinite(x.solid_fraction) ? "the solid fraction"
+                      : !std::isfinite(x.coordination)   ? "the coordination"
+                      : !std::isfinite(x.strain)         ? "the strain"
+                                                          : nullptr;
+    if (bad)
+      throw InputError("observable sample " + std::to_string(k) + " (step " + std::to_string(x.step) +
+                       "): " + bad + " is not finite");
+  }
   r.samples = o.size();
   r.inertial_number = inertial_number;
   r.cohesion_number = cohesion_number;
@@ -96,6 +108,10 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     report_tail(*reader);
   }
   Rheology r;
+  for (const char* key : {"inertial_number", "cohesion_number"})
+    if (!std::isfinite(numeric_parameter(reader->parameters(), key, NAN)))
+      throw InputError(reader->source() + ": its parameters give no " + key +
+                       " (a number): the run cannot be placed on the laws");
   try {
     r = steady_rheology(o, numeric_parameter(reader->parameters(), "inertial_number", NAN),
                         numeric_parameter(reader->parameters(), "cohesion_number", NAN));

@@ -320,6 +320,13 @@ void ArchiveWriter::write(const Observables& o) {
   append("/observables/kinetic_energy/value", &o.kinetic_energy, 1);
 }
 
+void ArchiveWriter::note_incomplete(const std::string& problem) {
+  if (!m_file) throw InputError(m_path + ": already closed");
+  auto h5md = h5::open_group(m_file.get(), "/h5md");
+  if (H5Aexists(h5md.get(), "incomplete") > 0) return;  // the first problem stands
+  h5::write_string_attribute(h5md.get(), "incomplete", problem);
+}
+
 void ArchiveWriter::close() {
   if (!m_file) return;
   errno = 0;
@@ -370,11 +377,30 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
   }
   if (h5::exists(f, "/parameters")) {
     auto group = h5::open_group(f, "/parameters");
-    for (const auto& name : h5::attribute_names(group.get()))
-      m_parameters[name] = h5::read_string_attribute(group.get(), name);
+    try {
+      for (const auto& name : h5::attribute_names(group.get()))
+        m_parameters[name] = h5::read_string_attribute(group.get(), name);
+      if (h5::exists(f, "/h5md")) {
+        auto h5md = h5::open_group(f, "/h5md");
+        if (H5Aexists(h5md.get(), "incomplete") > 0) m_problem = h5::read_string_attribute(h5md.get(), "incomplete");
+      }
+    } catch (const InputError& e) {
+      throw InputError(path + ": /parameters: " + e.what());
+    }
   }
   const bool has_frames = h5::exists(f, std::string(schema::frame_clock) + "/value");
   const bool has_observables = h5::exists(f, std::string(schema::observable_clock) + "/value");
+  // A group without its clock's values is a damaged archive, not an empty one.
+  if (!has_frames && (h5::exists(f, std::string(schema::particles)) || h5::exists(f, "/contacts")))
+    throw InputError(path + ": missing dataset " + std::string(schema::frame_clock) + "/value");
+  if (!has_observables && h5::exists(f, "/observables"))
+    throw InputError(path + ": missing dataset " + std::string(schema::observable_clock) + "/value");
+  // The first dimension of a series, with the file and dataset named if it has none.
+  auto rows = [&](const std::string& name) {
+    const auto dims = h5::shape(h5::open_dataset(f, name).get());
+    if (dims.empty()) throw InputError(path + ": dataset " + name + " is a scalar, expected a series");
+    return dims[0];
+  };
   hsize_t frames = 0, grains = 0, samples = 0, contacts = 0;
   if (has_frames) {
     auto position = h5::open_dataset(f, std::string(schema::frame_clock) + "/value");
@@ -385,11 +411,10 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     frames = dims[0];
     grains = dims[1];
     if (h5::exists(f, "/contacts/pair"))
-      contacts = h5::shape(h5::open_dataset(f, "/contacts/pair").get()).at(0);
+      contacts = rows("/contacts/pair");
   }
   if (has_observables)
-    samples = h5::shape(h5::open_dataset(f, std::string(schema::observable_clock) + "/value").get())
-                  .at(0);
+    samples = rows(std::string(schema::observable_clock) + "/value");
   for (const auto& d : schema::datasets) {
     const bool present = d.series == Series::observable ? has_observables : has_frames;
     if (!present) continue;
@@ -515,8 +540,17 @@ std::optional<Record> ArchiveReader::next() {
   const bool frame_left = m_next_frame < frame_count();
   const bool sample_left = m_next_observable < m_observables.size();
   if (frame_left &&
-      (!sample_left || m_frame_step[m_next_frame] <= m_observables[m_next_observable].step))
-    return read_frame(m_next_frame++);
+      (!sample_left || m_frame_step[m_next_frame] <= m_observables[m_next_observable].step)) {
+    Frame frame = read_frame(m_next_frame);
+    try {
+      frame.validate();
+    } catch (const InputError& e) {
+      throw InputError(m_path + ": frame " + std::to_string(m_next_frame) + " (step " +
+                       std::to_string(frame.step) + "): " + e.what());
+    }
+    ++m_next_frame;
+    return frame;
+  }
   if (sample_left) return m_observables[m_next_observable++];
   return std::nullopt;
 }

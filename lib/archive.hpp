@@ -33,6 +33,9 @@ class ArchiveWriter final : public TrajectoryWriter {
   void write(const Observables& observables) override;
   using TrajectoryWriter::write;
   void close() override;
+  /// Records in the archive (attribute /h5md/incomplete) that its source was damaged, so that
+  /// readers report it as incomplete instead of complete.
+  void note_incomplete(const std::string& problem) override;
 
  private:
   struct Extendible {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <new>
 
 #include "error.hpp"
 
@@ -50,6 +51,9 @@ int run_command(const std::string& program, const std::function<int()>& body) {
   } catch (const boost::program_options::error& e) {
     std::cerr << program << ": " << e.what() << " (see --help)\n";
     return exit_usage;
+  } catch (const std::bad_alloc&) {
+    std::cerr << program << ": out of memory\n";
+    return exit_failure;
   } catch (const std::exception& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return exit_failure;

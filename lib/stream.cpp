@@ -357,7 +357,8 @@ StreamReader::Got StreamReader::read_record(RecordTag& tag, std::vector<unsigned
   // The payload is read in pieces, the buffer growing with what arrives: a damaged length
   // (a header that a writer got wrong) must end the stream, not allocate what it claims.
   if (m_size_known && length > m_file_size - std::min(m_file_size, m_good_bytes + 16)) {
-    m_problem = "record claims " + std::to_string(length) + " payload bytes, more than the file holds" + at;
+    m_problem = "stream truncated or damaged: a record claims " + std::to_string(length) +
+                " payload bytes, more than the file holds" + at;
     return Got::damaged;
   }
   constexpr std::uint64_t piece = std::uint64_t(1) << 20;
@@ -413,7 +414,11 @@ std::optional<Record> StreamReader::next() {
     }
     try {
       switch (tag) {
-        case RecordTag::frame: return decode_frame(m_payload);
+        case RecordTag::frame: {
+          Frame frame = decode_frame(m_payload);
+          frame.validate();  // damage behind a correct checksum (a faulty writer) is named here
+          return frame;
+        }
         case RecordTag::observables: return decode_observables(m_payload);
         default:
           throw InputError("unknown record tag " + std::to_string(static_cast<std::uint32_t>(tag)));

@@ -35,6 +35,9 @@ class TrajectoryWriter {
   virtual void write(const Observables& observables) = 0;
   void write(const Record& record);
   virtual void close() = 0;
+  /// The source of what was written was damaged (its problem()); an archive records it, a
+  /// stream cannot (its end record still closes it).
+  virtual void note_incomplete(const std::string& problem) { (void)problem; }
 };
 
 enum class Format { stream, archive };

@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -60,7 +63,8 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   po::options_description all;
   all.add(run).add(parameters);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, all), vm);
+  // No positional arguments: a stray word is a mistake to report, not to ignore.
+  po::store(po::command_line_parser(argc, argv).options(all).positional({}).run(), vm);
   if (vm.count("help")) {
     std::cout << "usage: gs-sim [options] -o OUTPUT\n\n"
                  "Simulates plane shear of polydisperse cohesive disks in a Lees-Edwards cell at\n"
@@ -70,9 +74,16 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
     return std::nullopt;
   }
   if (vm.count("config")) {
-    std::ifstream file(vm["config"].as<std::string>());
-    if (!file) throw InputError("cannot read --config file " + vm["config"].as<std::string>());
-    po::store(po::parse_config_file(file, parameters), vm);
+    const std::string path = vm["config"].as<std::string>();
+    std::ifstream file(path);
+    if (!file || std::filesystem::is_directory(path))
+      throw InputError("cannot read --config file " + path + ": " +
+                       (std::filesystem::is_directory(path) ? "a directory" : std::strerror(errno)));
+    try {
+      po::store(po::parse_config_file(file, parameters), vm);
+    } catch (const po::error& e) {
+      throw UsageError("--config " + path + ": " + e.what());
+    }
   }
   po::notify(vm);
   for (const sim::ParameterRow& row : sim::run_parameter_table())

@@ -247,7 +247,15 @@ struct Started {
 };
 
 Started resume(const RunRequest& request, const std::string& journal, const std::string& checkpoint) {
-  if (!std::filesystem::exists(checkpoint)) throw InputError("cannot resume: no checkpoint " + checkpoint);
+  if (!std::filesystem::exists(checkpoint)) {
+    // A run killed after writing its archive, between removing its checkpoint and its journal,
+    // is complete: the journal left behind is a copy of it.
+    if (journal != request.output && std::filesystem::exists(request.output)) {
+      std::filesystem::remove(journal);
+      throw InputError("nothing to resume: " + request.output + " is complete (no checkpoint " + checkpoint + ")");
+    }
+    throw InputError("cannot resume: no checkpoint " + checkpoint);
+  }
   Started s;
   std::vector<std::int64_t> extra;
   s.sim.emplace(Simulation::load_checkpoint(checkpoint, extra));

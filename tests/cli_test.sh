@@ -236,6 +236,45 @@ with open('flipped.h5', 'r+b') as g:
 check flipped-archive-byte 1 "$analyze" cat flipped.h5 -o flipped.gs
 expect flipped-names-dataset grep -q 'position/value' err.txt
 
+# Damaged archives made by h5py: one line naming the file and the item, exit 1.
+"$analyze" pack keep.gs -o parts.h5
+for item in parameters particles/disks/position/value observables/pressure/value; do
+  cp parts.h5 cut.h5
+  /usr/bin/python3 -c "import h5py; f = h5py.File('cut.h5', 'r+'); del f['$item']"
+  case $item in
+    parameters) check "archive-without-$item" 1 "$analyze" rheology cut.h5 ;;
+    *) check "archive-without-${item//\//-}" 1 "$analyze" info cut.h5 ;;
+  esac
+  expect "archive-without-${item//\//-}-names-file" grep -q 'cut.h5' err.txt
+done
+cp parts.h5 scalar.h5
+/usr/bin/python3 -c "import h5py; f = h5py.File('scalar.h5', 'r+'); del f['contacts/pair']; f['contacts/pair'] = 5"
+check archive-scalar-dataset 1 "$analyze" info scalar.h5
+expect archive-scalar-names-dataset grep -q 'contacts/pair' err.txt
+"$analyze" pack fat.gs -o nan-obs.h5
+/usr/bin/python3 -c "import h5py; f = h5py.File('nan-obs.h5', 'r+'); d = f['observables/pressure/value']; x = d[...]; x[3] = float('nan'); d[...] = x"
+check rheology-nan-sample 1 "$analyze" rheology nan-obs.h5
+expect rheology-nan-names-sample grep -q 'sample 3' err.txt
+# A truncated stream packed: the archive says it is incomplete.
+head -c 20000 keep.gs >trunc.gs
+"$analyze" pack trunc.gs -o trunc.h5 2>/dev/null
+expect packed-truncated-is-incomplete sh -c "\"$analyze\" info trunc.h5 | grep -q 'complete  *no'"
+# Two streams concatenated: the bytes after the first end are reported.
+cat keep.gs keep.gs >twice.gs
+"$analyze" info twice.gs >twice.txt 2>&1
+expect concatenated-reported grep -q 'after the end-of-stream record' twice.txt
+# A stray word, a directory as --config, and nonsense numbers are refused.
+check sim-stray-argument 2 "$sim" -N 150 --strain 0.05 -q -o stray.gs stray
+check config-directory 1 "$sim" --config . -o stray.gs
+check max-lag-negative 2 "$analyze" persistence keep.gs --max-lag -1
+check from-strain-nan 2 "$analyze" correlate keep.gs --from-strain nan
+check max-radius-inf 2 "$analyze" correlate keep.gs --max-radius inf
+# A producer whose reader went away is ended by SIGPIPE, quietly (status 141 in the shell).
+"$sim" -N 400 --strain 2 --frame-every 0.01 -q -o - 2>pipe-err.txt | head -c 1000 >/dev/null
+status=${PIPESTATUS[0]}
+expect sigpipe-status test "$status" -eq 141
+expect sigpipe-quiet test ! -s pipe-err.txt
+
 # kill -9 at a random moment, then --resume: the same bytes as an uninterrupted run.
 mkdir -p ref killed
 args=(-N 400 --strain 3 --checkpoint-every 0.1 --frame-every 0.25 --threads 2 -q -o run.h5)
