@@ -82,10 +82,10 @@ void write_summary(const std::string& path, const std::string& journal, std::int
   j["mean_solid_fraction"] = nu;
   j["mean_effective_friction"] = mu;
   std::ofstream out(path);
-  if (!out) throw InputError("cannot write --summary file " + path);
+  if (!out) throw InputError("cannot write --summary file " + path + ": " + std::strerror(errno));
   out << j.dump(2) << "\n";
   out.close();
-  if (!out) throw InputError("cannot write --summary file " + path);
+  if (!out) throw InputError("cannot write --summary file " + path + ": " + std::strerror(errno));
 }
 
 /// The step intervals of the schedule: at least one step each.

@@ -185,6 +185,9 @@ fi
 check huge-strain 2 "$sim" -N 150 --strain 1e300 -o huge.gs
 check tiny-inertial 2 "$sim" -N 150 -I 1e-300 -o tiny.gs
 check tiny-time-step 2 "$sim" -N 150 --time-step 1e-300 -o tiny.gs
+check huge-inertial 2 "$sim" -N 150 -I 1e300 -o tiny.gs
+check tiny-strain 2 "$sim" -N 150 --strain 1e-15 -o tiny.gs
+check huge-stiffness 2 "$sim" -N 150 --stiffness 1e300 -o tiny.gs
 expect no-litter-of-refused-runs test ! -e huge.gs -a ! -e tiny.gs
 "$sim" -N 150 --strain 0.05 --frame-every 1e20 -q -o sparse.gs
 expect frame-every-huge-two-frames sh -c "\"$analyze\" info sparse.gs | grep -q 'frames *2$'"
