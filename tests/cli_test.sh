@@ -267,6 +267,7 @@ cat keep.gs keep.gs >twice.gs
 "$analyze" info twice.gs >twice.txt 2>&1
 expect concatenated-reported grep -q 'after the end-of-stream record' twice.txt
 # A stray word, a directory as --config, and nonsense numbers are refused.
+check seed-negative 2 "$sim" -N 150 --seed -1 -o stray.gs
 check sim-stray-argument 2 "$sim" -N 150 --strain 0.05 -q -o stray.gs stray
 check config-directory 1 "$sim" --config . -o stray.gs
 check max-lag-negative 2 "$analyze" persistence keep.gs --max-lag -1
