@@ -222,9 +222,10 @@ void StreamWriter::start(const std::string& path, const Parameters& parameters, 
     m_records = existing.record_count();
     return;
   }
-  std::fwrite(stream_magic, 1, sizeof stream_magic, m_file);
   const std::uint32_t version[2] = {stream_major_version, stream_minor_version};
-  std::fwrite(version, sizeof version, 1, m_file);
+  if (std::fwrite(stream_magic, 1, sizeof stream_magic, m_file) != sizeof stream_magic ||
+      std::fwrite(version, sizeof version, 1, m_file) != 1)
+    throw InputError("cannot write to " + m_path + ": " + system_error());
   m_bytes = sizeof stream_magic + sizeof version;
   Out out(m_buffer);
   out.put(static_cast<std::uint64_t>(parameters.size()));
@@ -269,7 +270,7 @@ void StreamWriter::write(const Observables& observables) {
 }
 
 std::uint64_t StreamWriter::flush() {
-  if (m_file) std::fflush(m_file);
+  if (m_file && std::fflush(m_file) != 0) throw InputError("cannot write to " + m_path + ": " + system_error());
   return m_bytes;
 }
 
