@@ -200,7 +200,7 @@ expect unwritable-summary-before-the-run test ! -e summ.gs
 # A killed run is not overwritten by a fresh one, and not by a second one running beside it.
 (exec "$sim" -N 3000 --strain 50 --checkpoint-every 0.001 -q -o busy.h5) &
 busy=$!
-for _ in $(seq 50); do [ -e busy.h5.checkpoint ] && break; sleep 0.1; done
+for _ in $(seq 600); do [ -e busy.h5.checkpoint ] && break; sleep 0.1; done
 check second-run-same-output 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5
 kill -9 "$busy" 2>/dev/null
 wait "$busy" 2>/dev/null
