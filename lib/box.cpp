@@ -1,5 +1,7 @@
 #include "box.hpp"
 
+#include <climits>
+
 #include <cmath>
 #include <cstdio>
 
@@ -39,15 +41,24 @@ void Box::set_height(double height) {
   m_height = height;
 }
 
+namespace {
+/// The number of crossings as an int, saturated: a point thrown farther than 2^31 cells (a run
+/// that diverged) must not make the conversion undefined; the caller finds it outside the cell.
+int crossings(double n) {
+  constexpr double limit = 2147483647.0;
+  return n >= limit ? INT_MAX : n <= -limit ? INT_MIN : static_cast<int>(n);
+}
+}  // namespace
+
 Crossings Box::wrap_slow(Vec2& r) const {
   Crossings c;
   const double ny = std::floor(r.y / m_height);
   if (ny != 0.0) {
     r.y -= ny * m_height;
     r.x -= ny * m_offset;
-    c.y = static_cast<int>(ny);
+    c.y = crossings(ny);
   }
-  if (r.y >= m_height) {  // a tiny negative y rounds up to exactly H: one more crossing
+  if (r.y >= m_height && c.y < INT_MAX) {  // a tiny negative y rounds up to exactly H: one more crossing
     r.y -= m_height;
     r.x -= m_offset;
     c.y += 1;
@@ -55,9 +66,9 @@ Crossings Box::wrap_slow(Vec2& r) const {
   const double nx = std::floor(r.x / m_length);
   if (nx != 0.0) {
     r.x -= nx * m_length;
-    c.x = static_cast<int>(nx);
+    c.x = crossings(nx);
   }
-  if (r.x >= m_length) {
+  if (r.x >= m_length && c.x < INT_MAX) {
     r.x -= m_length;
     c.x += 1;
   }

@@ -196,6 +196,17 @@ class CheckpointCodec {
     s.m_control.set_controls_pressure(pressure_control);
     g.force = std::move(forces);
     g.torque = std::move(torques);
+    // No run moves a grain by its own size in one step (it diverges long before: overlaps
+    // beyond half a radius are caught), so neither may a loaded state.
+    const double dt = s.m_scales.dt;
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      const double move = std::sqrt(norm2(g.velocity[k])) * dt +
+                          std::sqrt(norm2(g.force[k])) * g.inertia[k].inverse_mass * dt * dt;
+      const double spin = std::abs(g.omega[k]) * dt + std::abs(g.torque[k]) * g.inertia[k].inverse_inertia * dt * dt;
+      if (!(move < 2.0 * g.radius[k]) || !(spin < 1.0))
+        throw InputError(path + ": corrupt checkpoint (grain " + std::to_string(k) +
+                         " would move farther than its size in one step)");
+    }
     // The derived pair data from the saved list, then the list's bookkeeping, so that the next
     // rebuild happens at the same step as in the uninterrupted run.
     std::vector<Pair> pairs(pair_i.size());

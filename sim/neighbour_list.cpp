@@ -26,6 +26,12 @@ void NeighbourList::begin_rebuild(Grains& grains, const Box& box, std::int64_t s
   if (!(3.0 * m_reach <= length) || !(3.0 * m_reach <= height))
     throw Divergence(step, "the cell (" + show(length) + " x " + show(height) +
                                ") became smaller than 3 interaction ranges");
+  // A grain outside the cell was thrown farther than the wrap could bring back (a velocity
+  // that diverged): the cell index below would not exist.
+  for (std::size_t k = 0; k < n; ++k)
+    if (!box.contains(grains.position[k]))
+      throw Divergence(step, "grain " + std::to_string(grains.original[k]) + " left the cell (position " +
+                                 show(grains.position[k].x) + ", " + show(grains.position[k].y) + ")");
   // Springs and previous overlaps of the old list, keyed by the grains' original indices so
   // that they survive the reordering below.
   w.history.clear();
