@@ -67,10 +67,46 @@ std::string show_shape(const std::vector<hsize_t>& dims) {
   return s.empty() ? "scalar" : s;
 }
 
+/// Checks the chunks that rows [start, start + count) lie in before HDF5 reads them: HDF5 1.10
+/// trusts a chunk's stored size, and a damaged one makes its filters (the checksum, inflate)
+/// read past their buffer (found by fuzzing). A stored chunk must fit in the file and be no
+/// larger than its raw bytes allow after deflate, and hold at least its checksum.
+void check_chunks(hid_t dataset, hsize_t start, hsize_t count, const std::string& what) {
+  h5::Handle plist(H5Dget_create_plist(dataset), H5Pclose, what + ": no creation properties");
+  if (H5Pget_layout(plist.get()) != H5D_CHUNKED) return;
+  const int rank = H5Pget_chunk(plist.get(), 0, nullptr);
+  if (rank <= 0) throw InputError(what + ": damaged chunk layout");
+  std::vector<hsize_t> chunk(static_cast<std::size_t>(rank));
+  H5Pget_chunk(plist.get(), rank, chunk.data());
+  h5::Handle type(H5Dget_type(dataset), H5Tclose, what + ": no type");
+  hsize_t raw = H5Tget_size(type.get());
+  for (hsize_t c : chunk) raw *= c;
+  if (chunk[0] == 0 || raw == 0) throw InputError(what + ": damaged chunk layout");
+  const hsize_t most = raw + raw / 8 + 1024;  // deflate's worst case, with room to spare
+  hsize_t file_size = 0;
+  {
+    h5::Handle file(H5Iget_file_id(dataset), H5Fclose, what + ": no file");
+    H5Fget_filesize(file.get(), &file_size);
+  }
+  std::vector<hsize_t> at(static_cast<std::size_t>(rank), 0);
+  for (hsize_t row = start - start % chunk[0]; row < start + count; row += chunk[0]) {
+    at[0] = row;
+    unsigned mask = 0;
+    haddr_t address = 0;
+    hsize_t stored = 0;
+    if (H5Dget_chunk_info_by_coord(dataset, at.data(), &mask, &address, &stored) < 0)
+      throw InputError(what + ": damaged chunk index");
+    if (address == HADDR_UNDEF) continue;  // never written: read as fill values
+    if (stored < 4 || stored > most || address > file_size || stored > file_size - address)
+      throw InputError(what + ": damaged chunk (stored size " + std::to_string(stored) + " bytes)");
+  }
+}
+
 /// Reads rows [start, start + count) of a dataset whose other dimensions are read whole.
 void read_rows(hid_t dataset, Type type, hsize_t start, hsize_t count, void* out,
                const std::string& what) {
   if (count == 0) return;
+  check_chunks(dataset, start, count, what);
   h5::Handle space(H5Dget_space(dataset), H5Sclose, what + ": cannot get dataspace");
   std::vector<hsize_t> dims = h5::shape(dataset);
   std::vector<hsize_t> offset(dims.size(), 0), extent = dims;
