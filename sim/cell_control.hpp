@@ -33,10 +33,13 @@ class CellControl {
     if (m_controls_pressure && std::isfinite(m_damping)) {
       height_rate = (stress_yy - 1.0) * box.length() / m_damping;
       new_height = box.height() + m_dt * height_rate;
-      if (!(new_height > 0)) throw Divergence(step, "cell height became " + show(new_height));
+      if (!(new_height > 0) || !std::isfinite(new_height))
+        throw Divergence(step, "cell height became " + show(new_height));
     }
+    const double offset = out.offset() + m_shear_rate * new_height * m_dt;
+    if (!std::isfinite(offset)) throw Divergence(step, "the Lees-Edwards offset became " + show(offset));
     out.set_height(new_height);
-    out.set_offset(out.offset() + m_shear_rate * new_height * m_dt);
+    out.set_offset(offset);
     return out;
   }
 
