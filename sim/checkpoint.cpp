@@ -110,7 +110,7 @@ class CheckpointCodec {
       out.put(k);
       out.put(v);
     }
-    out.put(s.m_control.controls_pressure());
+    out.put(static_cast<std::uint8_t>(s.m_control.controls_pressure() ? 1 : 0));
     out.put(s.m_step); out.put(s.m_time); out.put(s.m_strain); out.put(s.m_height_rate);
     out.put(s.m_box.length()); out.put(s.m_box.height()); out.put(s.m_box.offset());
     const Grains& g = s.m_grains;
@@ -146,8 +146,9 @@ class CheckpointCodec {
       p[key] = value;
     }
     s.m_parameters = SimParameters::from_parameters(p);
-    bool pressure_control = true;
+    std::uint8_t pressure_control = 1;  // a bool as written; read as a byte, then checked
     in.get(pressure_control);
+    if (pressure_control > 1) throw InputError(path + ": corrupt checkpoint (pressure control flag)");
     in.get(s.m_step); in.get(s.m_time); in.get(s.m_strain); in.get(s.m_height_rate);
     double length, height, offset;
     in.get(length); in.get(height); in.get(offset);
@@ -193,7 +194,7 @@ class CheckpointCodec {
     auto forces = g.force;
     auto torques = g.torque;
     s.initialise_derived();
-    s.m_control.set_controls_pressure(pressure_control);
+    s.m_control.set_controls_pressure(pressure_control == 1);
     g.force = std::move(forces);
     g.torque = std::move(torques);
     // No run moves a grain by its own size in one step (it diverges long before: overlaps
