@@ -40,6 +40,11 @@ void NeighbourList::begin_rebuild(Grains& grains, const Box& box, std::int64_t s
   std::sort(w.history.begin(), w.history.end(),
             [](const Work::History& u, const Work::History& v) { return u.key < v.key; });
 
+  // A grid beyond 2^26 cells (half a gigabyte of cell lists) is no cell a run reaches: it grew
+  // without bound (a pressure control that diverged) or came from damaged data.
+  if (!(length / m_reach * (height / m_reach) <= double(1 << 26)))
+    throw Divergence(step, "the cell (" + show(length) + " x " + show(height) +
+                               ") grew beyond the neighbour grid's 2^26 cells");
   w.nx = static_cast<int>(length / m_reach);
   w.ny = static_cast<int>(height / m_reach);
   const int nx = w.nx, ny = w.ny;
