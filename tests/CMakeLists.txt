@@ -22,7 +22,13 @@ gs_test(test_sim unit test_sim.cpp)
 
 add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
-set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT 600
+# Under the sanitizers (tests/sanitize.sh) everything runs several times slower.
+if(GS_SANITIZE)
+  set(GS_CLI_TIMEOUT 2400)
+else()
+  set(GS_CLI_TIMEOUT 600)
+endif()
+set_tests_properties(cli.contract PROPERTIES LABELS integration TIMEOUT ${GS_CLI_TIMEOUT}
                      ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
 set(GS_TEST_LIBS gs_analysis)
