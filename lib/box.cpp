@@ -31,6 +31,9 @@ Box::Box(double length, double height, double offset) : m_length(length), m_heig
 }
 
 void Box::set_offset(double offset) {
+  // Far from the cell (damaged input), first the exact remainder: the formula below would lose
+  // the result in the rounding of offset / L.
+  if (!(std::abs(offset) <= 4.0 * m_length)) offset = std::fmod(offset, m_length);
   m_offset = offset - m_length * std::floor(offset / m_length + 0.5);
   if (m_offset >= 0.5 * m_length) m_offset -= m_length;  // round-off at the upper end
 }
