@@ -274,7 +274,6 @@ int correlate(int argc, char** argv) {
     // ν_i from an upstream `tessellate` is used as given; else (and for the grid methods'
     // cells) our own tessellation.
     if (grains && !frame->local_solid_fraction.empty()) {
-      frame->validate();
       pairs->add(*frame, frame->local_solid_fraction);
       continue;
     }
@@ -343,7 +342,6 @@ int persistence(int argc, char** argv) {
     ContactPersistence p(static_cast<std::size_t>(max_lag));
     while (auto record = reader->next())
       if (const auto* f = std::get_if<Frame>(&*record)) {
-        f->validate();
         if (f->strain >= from_strain) p.add(*f);
       }
     report_tail(*reader);

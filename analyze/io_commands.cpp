@@ -38,7 +38,6 @@ int info(int argc, char** argv) {
   double t0 = NAN, t1 = NAN, g0 = NAN, g1 = NAN, h0 = NAN, h1 = NAN, length = NAN;
   while (auto record = reader->next()) {
     if (const auto* frame = std::get_if<Frame>(&*record)) {
-      frame->validate();
       const std::size_t c = frame->contacts.size();
       if (frames == 0) {
         grains = frame->size();
@@ -115,7 +114,6 @@ void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first
   long index = 0;
   while (auto record = reader.next()) {
     if (const auto* frame = std::get_if<Frame>(&*record)) {
-      frame->validate();
       if (index >= first && index < last && (index - first) % stride == 0) writer.write(*frame);
       ++index;
     } else if ((index > first && index <= last) || (first == 0 && index == 0)) {
@@ -249,7 +247,6 @@ int export_frames(int argc, char** argv) {
   while (auto record = reader->next()) {
     const auto* frame = std::get_if<Frame>(&*record);
     if (!frame) continue;
-    frame->validate();
     if (index < first || index >= last) {
       ++index;
       continue;

@@ -172,9 +172,13 @@ Parameters SimParameters::to_parameters() const {
   return p;
 }
 
-RunParameters RunParameters::from_parameters(const Parameters& p) {
+namespace {
+
+/// Sets the rows of `run` (the physics rows only, if asked) from their text in `p`.
+RunParameters parse_rows(const Parameters& p, bool physics_only) {
   RunParameters run;
   for (const ParameterRow& row : table) {
+    if (physics_only && !is_physics(row)) continue;
     const auto it = p.find(std::string(row.key));
     if (it == p.end()) {
       if (row.optional_in_archives) continue;
@@ -189,15 +193,12 @@ RunParameters RunParameters::from_parameters(const Parameters& p) {
   return run;
 }
 
-SimParameters SimParameters::from_parameters(const Parameters& p) {
-  Parameters physics;
-  for (const ParameterRow& row : table)
-    if (auto it = p.find(std::string(row.key)); is_physics(row) && it != p.end()) physics.insert(*it);
-  // The schedule is not part of the physics: its rows take their defaults.
-  for (const ParameterRow& row : table)
-    if (!is_physics(row)) physics[std::string(row.key)] = text_of(row, RunParameters{});
-  return RunParameters::from_parameters(physics).physics;
-}
+}  // namespace
+
+RunParameters RunParameters::from_parameters(const Parameters& p) { return parse_rows(p, false); }
+
+// The schedule and other keys (provenance) are not the physics: a checkpoint holds only these.
+SimParameters SimParameters::from_parameters(const Parameters& p) { return parse_rows(p, true).physics; }
 
 ContactScales contact_scales(const SimParameters& p, double lightest_pair_mass) {
   ContactScales c{};
