@@ -35,6 +35,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
@@ -51,7 +52,7 @@ add_library(gs_lib STATIC
 )
 target_include_directories(gs_lib PUBLIC lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(gs_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(gs_lib PRIVATE ${HDF5_C_LIBRARIES} PUBLIC gs_warnings Boost::program_options)
+target_link_libraries(gs_lib PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB PUBLIC gs_warnings Boost::program_options)
 target_compile_definitions(gs_lib PRIVATE ${HDF5_DEFINITIONS})
 
 include(sim/sources.cmake)

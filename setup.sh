@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-packages=(build-essential cmake pkg-config libhdf5-dev hdf5-tools libcgal-dev libfftw3-dev
+packages=(build-essential cmake pkg-config libhdf5-dev zlib1g-dev hdf5-tools libcgal-dev libfftw3-dev
           libboost-program-options-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
           python3-h5py python3-matplotlib python3-numpy snakemake)
 missing=()

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "correlation.hpp"
 #include "error.hpp"
+#include "frame_pipeline.hpp"
 #include "json.hpp"
 #include "laws.hpp"
 #include "options.hpp"
@@ -156,9 +157,11 @@ int tessellate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, output;
   double margin = 0.0;
+  unsigned threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "output,o", po::value(&output), "write the frames with nu_i (stream, '-' = stdout, or *.h5)")(
-      "margin", po::value(&margin), "image margin around the cell, in d (0: automatic, widened until verified)")("json", "print JSON");
+      "margin", po::value(&margin), "image margin around the cell, in d (0: automatic, widened until verified)")(
+      "threads", po::value(&threads)->default_value(0), "frames tessellated at once (0: every core)")("json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
@@ -173,31 +176,39 @@ int tessellate(int argc, char** argv) {
     refuse_overwriting(input, output);
     writer = open_writer(output, format_for(output), reader->parameters());
   }
-  RadicalTessellation tessellation(margin);
+  const unsigned workers = worker_count(threads);
+  TessellationPool pool(margin, workers);
+  struct Cells {
+    std::vector<double> nu;
+    std::size_t hidden;
+    double area_error, margin;
+  };
   std::size_t frames = 0, hidden = 0;
-  double worst_error = 0.0, mean_nu = 0.0, min_nu = INFINITY, max_nu = 0.0;
-  while (auto record = reader->next()) {
-    auto* frame = std::get_if<Frame>(&*record);
-    if (!frame) {
-      if (writer) writer->write(*record);
-      continue;
-    }
-    tessellation.compute(*frame);
-    ++frames;
-    hidden += tessellation.hidden_count();
-    worst_error = std::max(worst_error, tessellation.area_error());
-    double sum = 0;
-    for (double nu : tessellation.solid_fractions()) {
-      sum += nu;
-      if (nu > 0) min_nu = std::min(min_nu, nu);
-      max_nu = std::max(max_nu, nu);
-    }
-    mean_nu += sum / double(frame->size());
-    if (writer) {
-      frame->local_solid_fraction = tessellation.solid_fractions();
-      writer->write(*frame);
-    }
-  }
+  double worst_error = 0.0, mean_nu = 0.0, min_nu = INFINITY, max_nu = 0.0, used_margin = margin;
+  map_frames<Cells>(
+      *reader, workers,
+      [&](Frame& frame, unsigned worker) {
+        const RadicalTessellation& t = pool.compute(frame, worker);
+        return Cells{t.solid_fractions(), t.hidden_count(), t.area_error(), t.used_margin()};
+      },
+      [&](Record& record, std::optional<Cells>& cells) {
+        if (cells) {
+          auto& frame = std::get<Frame>(record);
+          ++frames;
+          hidden += cells->hidden;
+          worst_error = std::max(worst_error, cells->area_error);
+          used_margin = cells->margin;
+          double sum = 0;
+          for (double nu : cells->nu) {
+            sum += nu;
+            if (nu > 0) min_nu = std::min(min_nu, nu);
+            max_nu = std::max(max_nu, nu);
+          }
+          mean_nu += sum / double(frame.size());
+          frame.local_solid_fraction = std::move(cells->nu);
+        }
+        if (writer) writer->write(record);
+      });
   if (writer) {
     if (!reader->problem().empty()) writer->note_incomplete(reader->source() + ": " + reader->problem());
     writer->close();
@@ -214,7 +225,7 @@ int tessellate(int argc, char** argv) {
                      .number("mean_local_solid_fraction", mean_nu)
                      .number("min_local_solid_fraction", min_nu)
                      .number("max_local_solid_fraction", max_nu)
-                     .number("margin", margin > 0 ? margin : tessellation.used_margin())
+                     .number("margin", used_margin)
                      .str()
               << "\n";
   } else {
@@ -231,6 +242,7 @@ int correlate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, method = "fft";
   double spacing = 0.25, max_radius = 10.0, fit_min = -1.0, margin = 0.0, from_strain = -INFINITY;
+  unsigned threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "spacing", po::value(&spacing), "grid spacing in d (default d/4; grains: distance bin, default d/10)")(
       "max-radius", po::value(&max_radius), "largest R of F(R), in d")(
@@ -240,6 +252,7 @@ int correlate(int argc, char** argv) {
       "fft (default), direct (real-space sum on the same grid) or grains (grain pairs, no grid)")(
       "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")(
       "from-strain", po::value(&from_strain), "use only frames at this strain or later (skip the transient)")(
+      "threads", po::value(&threads)->default_value(0), "frames analysed at once (0: every core)")(
       "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
@@ -267,24 +280,37 @@ int correlate(int argc, char** argv) {
     field.emplace(spacing, max_radius,
                   method == "fft" ? SolidFractionCorrelation::Method::fft
                                   : SolidFractionCorrelation::Method::direct);
-  RadicalTessellation tessellation(margin);
-  while (auto record = reader->next()) {
-    const auto* frame = std::get_if<Frame>(&*record);
-    if (!frame || frame->strain < from_strain) continue;
-    // ν_i from an upstream `tessellate` is used as given; else (and for the grid methods'
-    // cells) our own tessellation.
-    if (grains && !frame->local_solid_fraction.empty()) {
-      pairs->add(*frame, frame->local_solid_fraction);
-      continue;
-    }
-    tessellation.compute(*frame);
-    const std::vector<double>& nu =
-        frame->local_solid_fraction.empty() ? tessellation.solid_fractions() : frame->local_solid_fraction;
-    if (grains)
-      pairs->add(*frame, nu);
-    else
-      field->add(*frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
-  }
+  const unsigned workers = worker_count(threads);
+  TessellationPool pool(margin, workers);
+  // A frame's terms (grains or grid); none before --from-strain.
+  struct Terms {
+    std::optional<GrainCorrelation::Terms> grains;
+    std::optional<SolidFractionCorrelation::Terms> grid;
+  };
+  map_frames<Terms>(
+      *reader, workers,
+      [&](Frame& frame, unsigned worker) {
+        Terms t;
+        // ν_i from an upstream `tessellate` is used as given; else (and for the grid
+        // methods' cells) our own tessellation.
+        if (grains && !frame.local_solid_fraction.empty()) {
+          t.grains = pairs->terms(frame, frame.local_solid_fraction);
+          return t;
+        }
+        const RadicalTessellation& tessellation = pool.compute(frame, worker);
+        const std::vector<double>& nu =
+            frame.local_solid_fraction.empty() ? tessellation.solid_fractions() : frame.local_solid_fraction;
+        if (grains)
+          t.grains = pairs->terms(frame, nu);
+        else
+          t.grid = field->terms(frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
+        return t;
+      },
+      [&](Record&, std::optional<Terms>& t) {
+        if (t && t->grains) pairs->add(*t->grains);
+        if (t && t->grid) field->add(*t->grid);
+      },
+      [&](const Frame& frame) { return frame.strain >= from_strain; });
   report_tail(*reader);
   const std::size_t frames = grains ? pairs->frames() : field->frames();
   if (frames == 0) throw InputError(reader->source() + ": no frame to correlate");

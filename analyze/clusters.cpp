@@ -181,7 +181,7 @@ VoidRegions::VoidRegions(double threshold) : m_threshold(threshold) {
     throw UsageError("void threshold must be a local solid fraction in (0, 1); got " + show(threshold));
 }
 
-void VoidRegions::add(const Frame& frame, const RadicalTessellation& tessellation) {
+VoidRegions::Found VoidRegions::find(const Frame& frame, const RadicalTessellation& tessellation) const {
   const std::size_t n = frame.size();
   const auto& nu = tessellation.solid_fractions();
   const auto& area = tessellation.areas();
@@ -197,13 +197,14 @@ void VoidRegions::add(const Frame& frame, const RadicalTessellation& tessellatio
   const auto& components = network.components();
   std::vector<double> void_area(components.size(), 0.0);
   std::vector<bool> has_void(components.size(), false);
-  m_labels.assign(n, UINT32_MAX);
+  Found found;
+  found.labels.assign(n, UINT32_MAX);
   for (std::size_t k = 0; k < n; ++k)
     if (is_void(k)) {
       void_area[network.labels()[k]] += area[k];
       has_void[network.labels()[k]] = true;
     }
-  VoidFrame f;
+  VoidFrame& f = found.frame;
   f.strain = frame.strain;
   std::vector<std::uint32_t> renumber(components.size(), UINT32_MAX);
   double total = 0.0;
@@ -211,16 +212,22 @@ void VoidRegions::add(const Frame& frame, const RadicalTessellation& tessellatio
     if (!has_void[c]) continue;
     renumber[c] = static_cast<std::uint32_t>(f.voids++);
     total += void_area[c];
-    m_areas.push_back(void_area[c]);
+    found.areas.push_back(void_area[c]);
     f.largest_area = std::max(f.largest_area, void_area[c]);
     f.spans_x = f.spans_x || components[c].spans_x;
     f.spans_y = f.spans_y || components[c].spans_y;
   }
   for (std::size_t k = 0; k < n; ++k)
-    if (is_void(k)) m_labels[k] = renumber[network.labels()[k]];
+    if (is_void(k)) found.labels[k] = renumber[network.labels()[k]];
   f.void_fraction = total / frame.box.area();
   f.largest_fraction = f.largest_area / frame.box.area();
-  m_frames.push_back(f);
+  return found;
+}
+
+void VoidRegions::add(Found found) {
+  m_frames.push_back(found.frame);
+  m_areas.insert(m_areas.end(), found.areas.begin(), found.areas.end());
+  m_labels = std::move(found.labels);
 }
 
 }  // namespace gs::analyze

@@ -127,8 +127,17 @@ class VoidRegions {
  public:
   /// Throws UsageError unless 0 < threshold < 1.
   explicit VoidRegions(double threshold);
-  /// The tessellation must have been computed on this frame.
-  void add(const Frame& frame, const RadicalTessellation& tessellation);
+  /// One frame's voids: the frame's figures, the area of each void and each grain's void.
+  struct Found {
+    VoidFrame frame;
+    std::vector<double> areas;
+    std::vector<std::uint32_t> labels;
+  };
+  /// The voids of a frame; the tessellation must have been computed on it. Thread-safe.
+  Found find(const Frame& frame, const RadicalTessellation& tessellation) const;
+  /// Adds one frame's voids (frames in order).
+  void add(Found found);
+  void add(const Frame& frame, const RadicalTessellation& tessellation) { add(find(frame, tessellation)); }
 
   double threshold() const { return m_threshold; }
   const std::vector<VoidFrame>& frames() const { return m_frames; }

@@ -2,7 +2,9 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
 #include <cmath>
+#include <new>
 #include <numbers>
 
 #include "error.hpp"
@@ -32,6 +34,26 @@ struct SolidFractionCorrelation::Plans {
   Plans& operator=(const Plans&) = delete;
 };
 
+/// The arrays of one transform: fftw_alloc gives the alignment the plans were made with.
+struct Buffers {
+  double* real;
+  fftw_complex* spectrum;
+  Buffers(std::size_t nx, std::size_t ny)
+      : real(fftw_alloc_real(nx * ny)), spectrum(fftw_alloc_complex(ny * (nx / 2 + 1))) {
+    if (!real || !spectrum) {
+      fftw_free(real);
+      fftw_free(spectrum);
+      throw std::bad_alloc();
+    }
+  }
+  ~Buffers() {
+    fftw_free(real);
+    fftw_free(spectrum);
+  }
+  Buffers(const Buffers&) = delete;
+  Buffers& operator=(const Buffers&) = delete;
+};
+
 SolidFractionCorrelation::SolidFractionCorrelation(double spacing, double max_radius, Method method)
     : m_spacing(spacing), m_max_radius(max_radius), m_method(method) {
   if (!(spacing > 0)) throw UsageError("--spacing must be > 0; got " + show(spacing));
@@ -42,9 +64,10 @@ SolidFractionCorrelation::SolidFractionCorrelation(double spacing, double max_ra
 
 SolidFractionCorrelation::~SolidFractionCorrelation() = default;
 
-void SolidFractionCorrelation::add(const Frame& frame, const std::function<double(Vec2)>& field) {
+SolidFractionCorrelation::Terms SolidFractionCorrelation::terms(const Frame& frame,
+                                                               const std::function<double(Vec2)>& field) {
   const Box& box = frame.box;
-  if (m_frames == 0) {
+  if (!m_plans) {
     m_nx = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(box.length() / m_spacing)));
     m_ny = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(box.height() / m_spacing)));
     m_plans = std::make_unique<Plans>(m_nx, m_ny);
@@ -82,21 +105,23 @@ void SolidFractionCorrelation::add(const Frame& frame, const std::function<doubl
   variance /= double(cells);
   if (!(variance > 0)) throw InputError("frame at step " + std::to_string(frame.step) + ": the field is uniform; F(R) is undefined");
   if (m_method == Method::fft) {
-    std::copy(values.begin(), values.end(), m_plans->real);
-    fftw_execute(m_plans->forward);
+    // The plans with this frame's own buffers (fftw_execute_dft_*: safe on several threads).
+    Buffers buffers(nx, ny);
+    std::copy(values.begin(), values.end(), buffers.real);
+    fftw_execute_dft_r2c(m_plans->forward, buffers.real, buffers.spectrum);
     const std::size_t half = nx / 2 + 1;
     for (std::size_t k = 0; k < ny * half; ++k) {
-      const double re = m_plans->spectrum[k][0], im = m_plans->spectrum[k][1];
-      m_plans->spectrum[k][0] = re * re + im * im;
-      m_plans->spectrum[k][1] = 0.0;
+      const double re = buffers.spectrum[k][0], im = buffers.spectrum[k][1];
+      buffers.spectrum[k][0] = re * re + im * im;
+      buffers.spectrum[k][1] = 0.0;
     }
-    fftw_execute(m_plans->backward);
+    fftw_execute_dft_c2r(m_plans->backward, buffers.spectrum, buffers.real);
     // c2r is unnormalised: divide by cells for the inverse and by cells for the mean.
     const double norm_factor = 1.0 / (double(cells) * double(cells) * variance);
     for (std::size_t j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nx; ++i) {
         const Vec2 lag = box.from_fractional({double(i) / double(nx), double(j) / double(ny)});
-        accumulate(lag, m_plans->real[j * nx + i] * norm_factor);
+        accumulate(lag, buffers.real[j * nx + i] * norm_factor);
       }
   } else {
     // Real space: each lag's product averaged over every grid point, for the lags with
@@ -117,10 +142,14 @@ void SolidFractionCorrelation::add(const Frame& frame, const std::function<doubl
         accumulate(lag, c / (double(cells) * variance));
       }
   }
-  for (std::size_t b = 0; b < bins; ++b) {
-    if (count[b] > 0) { m_sum[b] += sum[b] / count[b]; m_count[b] += 1.0; }
-    if (cx[b] > 0) { m_sum_x[b] += sx[b] / cx[b]; m_count_x[b] += 1.0; }
-    if (cy[b] > 0) { m_sum_y[b] += sy[b] / cy[b]; m_count_y[b] += 1.0; }
+  return {std::move(sum), std::move(count), std::move(sx), std::move(cx), std::move(sy), std::move(cy)};
+}
+
+void SolidFractionCorrelation::add(const Terms& t) {
+  for (std::size_t b = 0; b < m_sum.size(); ++b) {
+    if (t.count[b] > 0) { m_sum[b] += t.sum[b] / t.count[b]; m_count[b] += 1.0; }
+    if (t.count_x[b] > 0) { m_sum_x[b] += t.sum_x[b] / t.count_x[b]; m_count_x[b] += 1.0; }
+    if (t.count_y[b] > 0) { m_sum_y[b] += t.sum_y[b] / t.count_y[b]; m_count_y[b] += 1.0; }
   }
   ++m_frames;
 }
@@ -162,11 +191,13 @@ GrainCorrelation::GrainCorrelation(double bin, double max_radius) : m_bin(bin), 
   m_count.assign(bins, 0.0);
 }
 
-void GrainCorrelation::add(const Frame& frame, const std::vector<double>& nu) {
+GrainCorrelation::Terms GrainCorrelation::terms(const Frame& frame, const std::vector<double>& nu) const {
   const std::size_t n = frame.size();
   if (nu.size() != n)
     throw InputError("frame at step " + std::to_string(frame.step) + ": " + std::to_string(nu.size()) +
                      " local solid fractions for " + std::to_string(n) + " grains");
+  const std::size_t bins = m_sum.size();
+  Terms t{std::vector<double>(bins, 0.0), std::vector<double>(bins, 0.0)};
   double mean = 0.0;
   for (double v : nu) mean += v;
   mean /= double(n);
@@ -177,25 +208,65 @@ void GrainCorrelation::add(const Frame& frame, const std::vector<double>& nu) {
     variance += delta[k] * delta[k];
   }
   variance /= double(n);
-  if (!(variance > 0)) return;  // a uniform field has no fluctuation to correlate
+  if (!(variance > 0)) return t;  // a uniform field has no fluctuation to correlate
+  t.used = true;
   const Box& box = frame.box;
   const double reach = std::min(m_max_radius, 0.5 * std::min(box.length(), box.height()));
   const double reach2 = reach * reach, inverse_bin = 1.0 / m_bin;
-  const std::size_t bins = m_sum.size();
-  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec2 dr = box.minimum_image(frame.position[j] - frame.position[i]);
-      const double r2 = norm2(dr);
-      if (r2 >= reach2) continue;
-      const auto b = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
-      if (b >= bins) continue;
-      sum[b] += delta[i] * delta[j];
-      count[b] += 1.0;
+  auto pair = [&](std::size_t i, std::size_t j) {
+    const double r2 = norm2(box.minimum_image(frame.position[j] - frame.position[i]));
+    if (r2 >= reach2) return;
+    const auto b = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
+    if (b >= bins) return;
+    t.sum[b] += delta[i] * delta[j];
+    t.count[b] += 1.0;
+  };
+  // Cells at least `reach` wide: a grain's partners within reach lie in the 3 x 3 cells around
+  // it (the rows above and below shifted by ±δ across the boundary). With fewer than 3 cells
+  // a side the neighbourhoods would overlap: every pair is tried instead.
+  const int nx = static_cast<int>(box.length() / reach), ny = static_cast<int>(box.height() / reach);
+  if (nx < 3 || ny < 3) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) pair(i, j);
+  } else {
+    const double wx = box.length() / nx, wy = box.height() / ny;
+    auto column = [&](double x) { return static_cast<int>(std::floor(x / wx)); };
+    std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny + 1, 0), cell(n), sorted(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const int cx = std::clamp(column(frame.position[k].x), 0, nx - 1);
+      const int cy = std::clamp(static_cast<int>(frame.position[k].y / wy), 0, ny - 1);
+      cell[k] = static_cast<std::uint32_t>(cy * nx + cx);
+      ++start[cell[k] + 1];
     }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    {
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < n; ++k) sorted[fill[cell[k]]++] = static_cast<std::uint32_t>(k);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const int row = static_cast<int>(cell[i] / static_cast<std::uint32_t>(nx));
+      box.for_each_adjacent_row(row, ny, [&](int r, double shift) {
+        // The row's images lie shifted by `shift`: its columns around x_i − shift.
+        const int centre = column(frame.position[i].x - shift);
+        for (int dc = -1; dc <= 1; ++dc) {
+          const int c = ((centre + dc) % nx + nx) % nx;
+          const auto at = static_cast<std::size_t>(r * nx + c);
+          for (std::uint32_t s = start[at]; s < start[at + 1]; ++s)
+            if (sorted[s] > i) pair(i, sorted[s]);
+        }
+      });
+    }
+  }
   for (std::size_t b = 0; b < bins; ++b)
-    if (count[b] > 0) {
-      m_sum[b] += sum[b] / (count[b] * variance);
+    if (t.count[b] > 0) t.sum[b] /= t.count[b] * variance;
+  return t;
+}
+
+void GrainCorrelation::add(const Terms& t) {
+  if (!t.used) return;
+  for (std::size_t b = 0; b < m_sum.size(); ++b)
+    if (t.count[b] > 0) {
+      m_sum[b] += t.sum[b];
       m_count[b] += 1.0;
     }
   ++m_frames;

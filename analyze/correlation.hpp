@@ -22,8 +22,18 @@ class SolidFractionCorrelation {
   SolidFractionCorrelation(double spacing, double max_radius, Method method = Method::fft);
   ~SolidFractionCorrelation();
 
-  /// Adds one frame; field(r) returns ν at a point r of the primary cell.
-  void add(const Frame& frame, const std::function<double(Vec2)>& field);
+  /// One frame's part of F(R): its radial sums and counts, overall and along x and y.
+  struct Terms {
+    std::vector<double> sum, count, sum_x, count_x, sum_y, count_y;
+  };
+  /// The terms of one frame; field(r) returns ν at a point r of the primary cell. The first
+  /// call fixes the grid by its frame and must run alone; later calls may run at once on
+  /// several threads (frame_pipeline.hpp).
+  Terms terms(const Frame& frame, const std::function<double(Vec2)>& field);
+  /// Accumulates one frame's terms (frames are averaged in the order they are added).
+  void add(const Terms& terms);
+  /// add(terms(frame, field)).
+  void add(const Frame& frame, const std::function<double(Vec2)>& field) { add(terms(frame, field)); }
 
   std::size_t frames() const { return m_frames; }
   /// Radial bins (centres), frame-averaged F(R), with F(0) = 1.
@@ -53,8 +63,16 @@ class GrainCorrelation {
   /// bin: width of the distance bins in d; max_radius: largest R.
   GrainCorrelation(double bin, double max_radius);
 
-  /// Adds one frame with its per-grain ν_i (the size of the frame).
-  void add(const Frame& frame, const std::vector<double>& nu);
+  /// One frame's part: per distance bin, the sum of δν_i δν_j / ⟨δν²⟩ and the pair count.
+  struct Terms {
+    std::vector<double> sum, count;
+    bool used = false;  ///< false for a uniform field (nothing to correlate: not counted)
+  };
+  /// The terms of one frame with its per-grain ν_i (the size of the frame); pairs are found on
+  /// a grid of cells at least the largest R wide, so the cost is linear in N. Thread-safe.
+  Terms terms(const Frame& frame, const std::vector<double>& nu) const;
+  void add(const Terms& terms);
+  void add(const Frame& frame, const std::vector<double>& nu) { add(terms(frame, nu)); }
 
   std::size_t frames() const { return m_frames; }
   /// 0 (the self term), then the centres of the bins that received pairs.

@@ -8,6 +8,7 @@
 #include "clusters.hpp"
 #include "commands.hpp"
 #include "error.hpp"
+#include "frame_pipeline.hpp"
 #include "json.hpp"
 #include "options.hpp"
 #include "profile.hpp"
@@ -64,6 +65,7 @@ int clusters(int argc, char** argv) {
   std::string input, rule_name = "contact";
   double duration = 1.0, threshold = 0.5, from_strain = 0.0, margin = 0.0;
   std::size_t tracked = 10;
+  unsigned threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "bond", po::value(&rule_name)->default_value("contact"),
       "bond rule: contact (every contact), tensile (f_n < 0) or lasting (present over --duration)")(
@@ -75,6 +77,7 @@ int clusters(int argc, char** argv) {
       "from-strain", po::value(&from_strain),
       "use only frames at this strain or later (default: the steady state rheology detects; a stream on stdin: all)")(
       "labels", "add the last frame's cluster and void of every grain to the JSON")(
+      "threads", po::value(&threads)->default_value(0), "frames analysed at once (0: every core)")(
       "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
@@ -92,17 +95,23 @@ int clusters(int argc, char** argv) {
   const bool voids = !vm.count("no-voids");
   ContactClusters clusters(rule, duration, tracked);
   VoidRegions regions(threshold);
-  RadicalTessellation tessellation(margin);
+  const unsigned workers = worker_count(threads);
+  TessellationPool pool(margin, workers);
   auto reader = open_reader(input);
-  while (auto record = reader->next()) {
-    const auto* frame = std::get_if<Frame>(&*record);
-    if (!frame || frame->strain < start) continue;
-    clusters.add(*frame);
-    if (voids) {
-      tessellation.compute(*frame);
-      regions.add(*frame, tessellation);
-    }
-  }
+  // The voids (a tessellation each) in parallel; the clusters, which follow one another
+  // from frame to frame, in order.
+  map_frames<std::optional<VoidRegions::Found>>(
+      *reader, workers,
+      [&](Frame& frame, unsigned worker) -> std::optional<VoidRegions::Found> {
+        if (!voids) return std::nullopt;
+        return regions.find(frame, pool.compute(frame, worker));
+      },
+      [&](Record& record, std::optional<std::optional<VoidRegions::Found>>& found) {
+        if (!found) return;
+        clusters.add(std::get<Frame>(record));
+        if (*found) regions.add(std::move(**found));
+      },
+      [&](const Frame& frame) { return frame.strain >= start; });
   report_tail(*reader);
   clusters.finish();
   const auto& frames = clusters.frames();

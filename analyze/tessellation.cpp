@@ -76,8 +76,10 @@ void RadicalTessellation::compute(const Frame& frame) {
                        show(needed) + "); raise --margin or use 0 (automatic)");
     return;
   }
-  // Automatic: start from the margin that served the previous frame (frames of a run are
-  // alike, so one insertion usually suffices) and widen to what the failed cells asked for.
+  // Automatic: start from the margin that served the first frame (frames of a run are alike,
+  // so one insertion usually suffices) and widen to what the failed cells asked for. The start
+  // is not moved by later frames: each frame's cells then depend on that frame alone, and are
+  // the same whichever frames a tessellation saw before (frames tessellated in parallel).
   // Copies come from the rows above and below and three columns each side, which covers a
   // margin up to min(L, H) whatever δ ∈ [−L/2, L/2) is (3L − L/2 ≥ L + margin).
   const double limit = std::min(frame.box.length(), frame.box.height());
@@ -86,7 +88,8 @@ void RadicalTessellation::compute(const Frame& frame) {
     margin = std::min(margin, limit);
     const double needed = attempt(frame, margin);
     if (needed <= margin) {
-      m_auto_margin = margin;
+      if (!m_started) m_auto_margin = margin;
+      m_started = true;
       return;
     }
     if (margin >= limit || tries > 8)
@@ -94,6 +97,25 @@ void RadicalTessellation::compute(const Frame& frame) {
                        "tessellation within a margin of min(L, H) (needs margin " + show(needed) + ")");
     margin = std::max(1.1 * needed, 1.5 * margin);
   }
+}
+
+void RadicalTessellation::start_like(const RadicalTessellation& first) {
+  m_auto_margin = first.m_auto_margin;
+  m_started = first.m_started;
+}
+
+TessellationPool::TessellationPool(double margin, unsigned workers) {
+  for (unsigned w = 0; w < std::max(1u, workers); ++w) m_workers.emplace_back(margin);
+}
+
+RadicalTessellation& TessellationPool::compute(const Frame& frame, unsigned worker) {
+  RadicalTessellation& mine = m_workers.at(worker);
+  mine.compute(frame);
+  if (!m_started) {
+    for (auto& other : m_workers) other.start_like(mine);
+    m_started = true;
+  }
+  return mine;
 }
 
 double RadicalTessellation::attempt(const Frame& frame, double margin) {

@@ -54,8 +54,8 @@ class RadicalTessellation {
     ImageShift shift;
   };
 
-  /// margin 0 (the default) is automatic: it starts from the previous frame's margin (1.5 d at
-  /// first) and widens to what the unverified cells need. A given
+  /// margin 0 (the default) is automatic: every frame starts from the margin that served the
+  /// first frame (1.5 d for that one) and widens to what its unverified cells need. A given
   /// margin > 0 is used as is, and a cell it cannot verify is an error. Throws UsageError for a
   /// negative or non-finite margin.
   explicit RadicalTessellation(double margin = 0.0);
@@ -66,6 +66,9 @@ class RadicalTessellation {
   /// Throws InputError if the margin cannot be verified or the areas do not sum to L H
   /// within 1e-10 relative.
   void compute(const Frame& frame);
+  /// Starts later frames (automatic margin) where `first` does: the tessellations of parallel
+  /// workers then give each frame the cells one tessellation would.
+  void start_like(const RadicalTessellation& first);
 
   const std::vector<double>& areas() const { return m_areas; }
   /// ν_i = π r_i² / A_i (0 for hidden grains).
@@ -91,10 +94,24 @@ class RadicalTessellation {
   std::unique_ptr<Impl> m_impl;
   double m_margin;
   double m_used_margin = 0.0;
-  double m_auto_margin = 1.5;
+  double m_auto_margin = 1.5;  ///< where automatic frames start: set by the first frame
+  bool m_started = false;
   std::vector<double> m_areas, m_solid_fractions;
   std::size_t m_hidden = 0, m_images = 0;
   double m_area_error = 0.0;
+};
+
+/// The tessellations of the workers of map_frames (frame_pipeline.hpp), one each. The first
+/// frame (which map_frames computes alone) starts every other, so that each frame gets the
+/// cells one tessellation would give it on one thread.
+class TessellationPool {
+ public:
+  TessellationPool(double margin, unsigned workers);
+  RadicalTessellation& compute(const Frame& frame, unsigned worker);
+
+ private:
+  std::vector<RadicalTessellation> m_workers;
+  bool m_started = false;
 };
 
 /// Power-cell areas by brute force: clips a large square around each grain by the half-planes of

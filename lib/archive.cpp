@@ -67,60 +67,6 @@ std::string show_shape(const std::vector<hsize_t>& dims) {
   return s.empty() ? "scalar" : s;
 }
 
-/// Checks the chunks that rows [start, start + count) lie in before HDF5 reads them: HDF5 1.10
-/// trusts a chunk's stored size, and a damaged one makes its filters (the checksum, inflate)
-/// read past their buffer (found by fuzzing). A stored chunk must fit in the file and be no
-/// larger than its raw bytes allow after deflate, and hold at least its checksum.
-void check_chunks(hid_t dataset, hsize_t start, hsize_t count, const std::string& what) {
-  h5::Handle plist(H5Dget_create_plist(dataset), H5Pclose, what + ": no creation properties");
-  if (H5Pget_layout(plist.get()) != H5D_CHUNKED) return;
-  const int rank = H5Pget_chunk(plist.get(), 0, nullptr);
-  if (rank <= 0) throw InputError(what + ": damaged chunk layout");
-  std::vector<hsize_t> chunk(static_cast<std::size_t>(rank));
-  H5Pget_chunk(plist.get(), rank, chunk.data());
-  h5::Handle type(H5Dget_type(dataset), H5Tclose, what + ": no type");
-  hsize_t raw = H5Tget_size(type.get());
-  for (hsize_t c : chunk) raw *= c;
-  if (chunk[0] == 0 || raw == 0) throw InputError(what + ": damaged chunk layout");
-  const hsize_t most = raw + raw / 8 + 1024;  // deflate's worst case, with room to spare
-  hsize_t file_size = 0;
-  {
-    h5::Handle file(H5Iget_file_id(dataset), H5Fclose, what + ": no file");
-    H5Fget_filesize(file.get(), &file_size);
-  }
-  std::vector<hsize_t> at(static_cast<std::size_t>(rank), 0);
-  for (hsize_t row = start - start % chunk[0]; row < start + count; row += chunk[0]) {
-    at[0] = row;
-    unsigned mask = 0;
-    haddr_t address = 0;
-    hsize_t stored = 0;
-    if (H5Dget_chunk_info_by_coord(dataset, at.data(), &mask, &address, &stored) < 0)
-      throw InputError(what + ": damaged chunk index");
-    if (address == HADDR_UNDEF) continue;  // never written: read as fill values
-    if (stored < 4 || stored > most || address > file_size || stored > file_size - address)
-      throw InputError(what + ": damaged chunk (stored size " + std::to_string(stored) + " bytes)");
-  }
-}
-
-/// Reads rows [start, start + count) of a dataset whose other dimensions are read whole.
-void read_rows(hid_t dataset, Type type, hsize_t start, hsize_t count, void* out,
-               const std::string& what) {
-  if (count == 0) return;
-  check_chunks(dataset, start, count, what);
-  h5::Handle space(H5Dget_space(dataset), H5Sclose, what + ": cannot get dataspace");
-  std::vector<hsize_t> dims = h5::shape(dataset);
-  std::vector<hsize_t> offset(dims.size(), 0), extent = dims;
-  offset[0] = start;
-  extent[0] = count;
-  h5::check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset.data(), nullptr,
-                                extent.data(), nullptr),
-            what + ": bad selection");
-  h5::Handle memory(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
-                    H5Sclose, what + ": cannot create memory space");
-  h5::check(H5Dread(dataset, memory_type(type), memory.get(), space.get(), H5P_DEFAULT, out),
-            what + ": cannot be read (damaged data: its checksum or its compression fails)");
-}
-
 }  // namespace
 
 std::vector<hsize_t> resolve_shape(std::string_view shape, hsize_t frames, hsize_t grains,
@@ -163,8 +109,9 @@ void remove_stale_temporaries(const std::filesystem::path& target) {
 
 }  // namespace
 
-ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& parameters)
-    : m_path(path) {
+ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& parameters,
+                             ArchiveLayout layout)
+    : m_path(path), m_layout(layout) {
   const auto target = std::filesystem::path(path);
   remove_stale_temporaries(target);
   m_temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" +
@@ -210,17 +157,22 @@ void ArchiveWriter::create_series(Series series) {
     set.inner.assign(dims.begin() + 1, dims.end());
     std::vector<hsize_t> max_dims = dims, chunk = dims;
     max_dims[0] = H5S_UNLIMITED;
-    // Chunk per frame for per-grain data; contact rows (pairs included) and scalar series in
-    // blocks of many rows (a chunk per contact made /contacts/pair larger than its data).
-    chunk[0] = d.series == Series::contact ? 8192 : set.inner.empty() ? 256 : 1;
+    // A chunk per frame for per-grain data (a frame is read whole, a series frame by frame);
+    // contact rows and scalar series in blocks of many rows.
+    chunk[0] = d.series == Series::contact       ? m_layout.contact_rows
+               : d.series == Series::observable ? m_layout.observable_rows
+               : set.inner.empty()              ? m_layout.observable_rows
+                                                : 1;
     for (auto& c : chunk) c = std::max<hsize_t>(c, 1);
     h5::Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),
                      H5Sclose, path + ": cannot create dataspace");
     h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
     h5::check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()),
               path + ": cannot set chunks");
-    h5::check(H5Pset_shuffle(dcpl.get()), path + ": cannot set shuffle");
-    h5::check(H5Pset_deflate(dcpl.get(), 1), path + ": cannot set deflate");
+    if (m_layout.compress) {
+      h5::check(H5Pset_shuffle(dcpl.get()), path + ": cannot set shuffle");
+      h5::check(H5Pset_deflate(dcpl.get(), 1), path + ": cannot set deflate");
+    }
     // A checksum of every chunk: a flipped byte is a read error, not a wrong number.
     h5::check(H5Pset_fletcher32(dcpl.get()), path + ": cannot set the checksum");
     // No modification times: the same content gives the same bytes (resumed runs compare so).
@@ -393,9 +345,70 @@ void ArchiveWriter::close() {
 
 // ---------------------------------------------------------------------------------------------
 
+void ArchiveReader::open_set(std::string_view name) {
+  const std::string what = m_path + ": " + std::string(name);
+  OpenSet set;
+  set.dataset = h5::open_dataset(m_file.get(), std::string(name));
+  set.type = schema::find(name).type;
+  h5::Handle plist(H5Dget_create_plist(set.dataset.get()), H5Pclose, what + ": no creation properties");
+  if (H5Pget_layout(plist.get()) == H5D_CHUNKED) {
+    const int rank = H5Pget_chunk(plist.get(), 0, nullptr);
+    if (rank <= 0) throw InputError(what + ": damaged chunk layout");
+    std::vector<hsize_t> chunk(static_cast<std::size_t>(rank));
+    H5Pget_chunk(plist.get(), rank, chunk.data());
+    h5::Handle type(H5Dget_type(set.dataset.get()), H5Tclose, what + ": no type");
+    hsize_t raw = H5Tget_size(type.get());
+    for (hsize_t c : chunk) raw *= c;
+    if (chunk[0] == 0 || raw == 0) throw InputError(what + ": damaged chunk layout");
+    set.chunk_rows = chunk[0];
+    set.chunk_bytes = raw;
+  }
+  m_sets.insert_or_assign(name, std::move(set));
+}
+
+/// Reads rows [start, start + count) of a dataset whose other dimensions are read whole. The
+/// chunks they lie in are checked first: HDF5 1.10 trusts a chunk's stored size, and a damaged
+/// one makes its filters (the checksum, inflate) read past their buffer (found by fuzzing). A
+/// stored chunk must fit in the file, be no larger than its raw bytes allow after deflate, and
+/// hold at least its checksum.
+void ArchiveReader::read_rows(std::string_view name, hsize_t start, hsize_t count, void* out,
+                              const std::string& what) const {
+  if (count == 0) return;
+  const OpenSet& set = m_sets.at(name);
+  const hid_t dataset = set.dataset.get();
+  std::vector<hsize_t> dims = h5::shape(dataset);
+  if (set.chunk_rows > 0) {
+    const hsize_t most = set.chunk_bytes + set.chunk_bytes / 8 + 1024;  // deflate's worst case
+    std::vector<hsize_t> at(dims.size(), 0);
+    for (hsize_t row = start - start % set.chunk_rows; row < start + count; row += set.chunk_rows) {
+      at[0] = row;
+      unsigned mask = 0;
+      haddr_t address = 0;
+      hsize_t stored = 0;
+      if (H5Dget_chunk_info_by_coord(dataset, at.data(), &mask, &address, &stored) < 0)
+        throw InputError(what + ": damaged chunk index");
+      if (address == HADDR_UNDEF) continue;  // never written: read as fill values
+      if (stored < 4 || stored > most || address > m_file_size || stored > m_file_size - address)
+        throw InputError(what + ": damaged chunk (stored size " + std::to_string(stored) + " bytes)");
+    }
+  }
+  h5::Handle space(H5Dget_space(dataset), H5Sclose, what + ": cannot get dataspace");
+  std::vector<hsize_t> offset(dims.size(), 0), extent = dims;
+  offset[0] = start;
+  extent[0] = count;
+  h5::check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset.data(), nullptr,
+                                extent.data(), nullptr),
+            what + ": bad selection");
+  h5::Handle memory(H5Screate_simple(static_cast<int>(extent.size()), extent.data(), nullptr),
+                    H5Sclose, what + ": cannot create memory space");
+  h5::check(H5Dread(dataset, memory_type(set.type), memory.get(), space.get(), H5P_DEFAULT, out),
+            what + ": cannot be read (damaged data: its checksum or its compression fails)");
+}
+
 ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
   m_file = h5::open_file(path);
   const hid_t f = m_file.get();
+  H5Fget_filesize(f, &m_file_size);
   if (!h5::exists(f, "/h5md")) throw InputError(path + ": not an H5MD file (no /h5md group)");
   {
     auto h5md = h5::open_group(f, "/h5md");
@@ -468,13 +481,13 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     if (integer != (d.type != Type::float64))
       throw InputError(path + ": dataset " + name + " should be of type " +
                        std::string(schema::type_name(d.type)));
+    open_set(d.path);
   }
   m_grains = grains;
   m_has_field = has_frames && h5::exists(f, "/particles/disks/local_solid_fraction/value");
-  auto read_all = [&](std::string_view name, auto& vector, hsize_t rows) {
-    vector.resize(rows * (name.ends_with("stress/value") ? 4 : 1));
-    auto set = h5::open_dataset(f, std::string(name));
-    read_rows(set.get(), schema::find(name).type, 0, rows, vector.data(), path + ": " + std::string(name));
+  auto read_all = [&](std::string_view name, auto& vector, hsize_t count) {
+    vector.resize(count * (name.ends_with("stress/value") ? 4 : 1));
+    read_rows(name, 0, count, vector.data(), path + ": " + std::string(name));
   };
   if (has_frames) {
     read_all("/particles/disks/position/step", m_frame_step, frames);
@@ -520,11 +533,9 @@ Frame ArchiveReader::read_frame(std::size_t index) const {
   if (index >= frame_count())
     throw InputError(m_path + ": frame " + std::to_string(index) + " out of range (" +
                      std::to_string(frame_count()) + " frames)");
-  const hid_t f = m_file.get();
   const std::string at = m_path + ": frame " + std::to_string(index) + ": ";
   auto read = [&](std::string_view name, hsize_t start, hsize_t count, void* out) {
-    auto set = h5::open_dataset(f, std::string(name));
-    read_rows(set.get(), schema::find(name).type, start, count, out, at + std::string(name));
+    read_rows(name, start, count, out, at + std::string(name));
   };
   Frame frame;
   frame.step = m_frame_step[index];

@@ -19,12 +19,25 @@ inline constexpr int h5md_minor_version = 1;
 std::vector<hsize_t> resolve_shape(std::string_view shape, hsize_t frames, hsize_t grains,
                                    hsize_t samples, hsize_t contacts);
 
+/// How an archive's series are stored (docs/trajectory-format.md, "Chunks and filters"; the
+/// figures behind the defaults are in docs/performance.md, "Archive input and output").
+struct ArchiveLayout {
+  /// Rows of /contacts/* per chunk: many contacts per chunk, so that a frame's contacts are a
+  /// few chunks (one chunk per contact made /contacts/pair larger than its data).
+  hsize_t contact_rows = 16384;
+  /// Samples of /observables/* per chunk.
+  hsize_t observable_rows = 1024;
+  /// Shuffle + deflate (level 1) on every series. Off by default: it saves 8-10 % on the
+  /// floating-point data for a write 10-30 times slower.
+  bool compress = false;
+};
+
 /// Writes an archive under a temporary name and renames it into place on close(); a writer
 /// destroyed without close() removes its temporary file. Grain radii, masses and ids are
 /// time-independent: a frame that changes them is rejected.
 class ArchiveWriter final : public TrajectoryWriter {
  public:
-  ArchiveWriter(const std::string& path, const Parameters& parameters);
+  ArchiveWriter(const std::string& path, const Parameters& parameters, ArchiveLayout layout = {});
   ~ArchiveWriter() override;
   ArchiveWriter(const ArchiveWriter&) = delete;
   ArchiveWriter& operator=(const ArchiveWriter&) = delete;
@@ -47,6 +60,7 @@ class ArchiveWriter final : public TrajectoryWriter {
   void append(std::string_view path, const void* data, hsize_t rows);
   std::string m_path;
   std::string m_temp;
+  ArchiveLayout m_layout;
   h5::Handle m_file;
   std::map<std::string_view, Extendible> m_sets;
   std::vector<double> m_radius, m_mass;
@@ -74,8 +88,21 @@ class ArchiveReader final : public TrajectoryReader {
   const std::vector<Observables>& observables() const { return m_observables; }
 
  private:
+  /// A dataset opened once, with what the chunk check needs of it.
+  struct OpenSet {
+    h5::Handle dataset;
+    schema::Type type = schema::Type::float64;
+    hsize_t chunk_rows = 0;   ///< 0: not chunked
+    hsize_t chunk_bytes = 0;  ///< raw bytes of a chunk
+  };
+  void open_set(std::string_view name);
+  void read_rows(std::string_view name, hsize_t start, hsize_t count, void* out,
+                 const std::string& what) const;
+
   std::string m_path;
   h5::Handle m_file;
+  hsize_t m_file_size = 0;
+  std::map<std::string_view, OpenSet> m_sets;
   Parameters m_parameters;
   std::string m_problem;
   std::size_t m_grains = 0;

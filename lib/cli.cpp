@@ -15,8 +15,6 @@
 
 namespace gs {
 
-namespace {
-
 /// Keeps freed heap memory in the process. Per-frame work (a CGAL triangulation built and
 /// cleared for every frame, HDF5's buffers) frees a few megabytes at the top of the heap;
 /// glibc's default trims the heap whenever more than 128 KiB are free there and then grows it
@@ -30,6 +28,9 @@ void keep_freed_memory() {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
 #endif
 }
+
+namespace {
+
 
 }  // namespace
 

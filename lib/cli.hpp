@@ -10,6 +10,10 @@ inline constexpr int exit_ok = 0;
 inline constexpr int exit_failure = 1;  ///< bad input data, I/O failure, diverged run
 inline constexpr int exit_usage = 2;    ///< malformed command line or parameter
 
+/// Keeps freed heap memory in the process (run_command does it): per-frame work would
+/// otherwise return and re-fault megabytes of heap on every frame (lib/cli.cpp).
+void keep_freed_memory();
+
 /// Runs body, turning exceptions into one line on stderr ("program: message") and the exit
 /// code of the README: UsageError and option-parsing errors → 2, everything else → 1.
 int run_command(const std::string& program, const std::function<int()>& body);

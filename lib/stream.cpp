@@ -1,9 +1,12 @@
 #include "stream.hpp"
 
+#include <zlib.h>
+
 #include <sys/stat.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cerrno>
@@ -18,16 +21,6 @@ namespace gs {
 
 namespace {
 
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t n = 0; n < 256; ++n) {
-    std::uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;  // IEEE 802.3
-    table[n] = c;
-  }
-  return table;
-}
-constexpr auto crc_table = make_crc_table();
 
 /// Appends plain values to a byte buffer.
 class Out {
@@ -187,10 +180,17 @@ std::string system_error() { return std::strerror(errno); }
 }  // namespace
 
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  crc = ~crc;
-  for (std::size_t k = 0; k < size; ++k) crc = crc_table[(crc ^ p[k]) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+  // zlib's CRC-32 is this one (IEEE 802.3, reflected, inverted in and out) and takes several
+  // bytes a step: 3-4 times a byte-wise table (docs/performance.md). It counts in uInt.
+  const auto* p = static_cast<const Bytef*>(data);
+  unsigned long c = crc;
+  while (size > 0) {
+    const auto piece = static_cast<uInt>(std::min<std::size_t>(size, 1u << 30));
+    c = ::crc32(c, p, piece);
+    p += piece;
+    size -= piece;
+  }
+  return static_cast<std::uint32_t>(c);
 }
 
 // ---------------------------------------------------------------------------------------------

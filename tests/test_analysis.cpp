@@ -235,6 +235,42 @@ TEST(Correlation, AFracturedSampleGetsARejectedFitNotALength) {
   RecordProperty("anisotropy", std::to_string(c.anisotropy()));
 }
 
+TEST(Correlation, GrainPairCellsFindEveryPairOfTheAllPairsSum) {
+  // The cell grid (cells at least R_max wide, rows shifted by δ across the boundary) must
+  // find exactly the pairs the minimum image puts within R_max: the same counts per bin as
+  // trying every pair, and the same sums to round-off. Cells of 3, 4 and many per side.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const double offset : {0.0, 7.3, -11.9}) {
+    const Frame f = test::deposit(1200, Box(44.0, 41.0, offset), 0.5, 29);
+    std::vector<double> nu(f.size());
+    for (double& v : nu) v = 0.6 + 0.3 * u(rng);
+    for (const double reach : {2.5, 10.5, 14.0}) {
+      const GrainCorrelation c(0.5, reach);
+      const auto t = c.terms(f, nu);
+      double mean = 0.0;
+      for (double v : nu) mean += v;
+      mean /= double(nu.size());
+      double variance = 0.0;
+      for (double v : nu) variance += (v - mean) * (v - mean);
+      variance /= double(nu.size());
+      std::vector<double> sum(t.sum.size(), 0.0), count(t.sum.size(), 0.0);
+      for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t j = i + 1; j < f.size(); ++j) {
+          const double r = norm(f.box.minimum_image(f.position[j] - f.position[i]));
+          const auto b = static_cast<std::size_t>(r / 0.5);
+          if (r >= reach || b >= sum.size()) continue;
+          sum[b] += (nu[i] - mean) * (nu[j] - mean);
+          count[b] += 1.0;
+        }
+      for (std::size_t b = 0; b < sum.size(); ++b) {
+        ASSERT_EQ(t.count[b], count[b]) << "offset " << offset << " reach " << reach << " bin " << b;
+        if (count[b] > 0) EXPECT_NEAR(t.sum[b], sum[b] / (count[b] * variance), 1e-12) << b;
+      }
+    }
+  }
+}
+
 TEST(Correlation, GrainPairEstimatorSeesSmoothFieldsAndIgnoresNoise) {
   const Frame f = test::deposit(900, Box(40.0, 38.0, 5.0), 0.5, 23);
   // A smooth field along x (wavelength L): neighbours carry nearly the same value, so F(R)
