@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "archive.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "error.hpp"
@@ -129,7 +130,8 @@ int pack(int argc, char** argv) {
   po::options_description options("options");
   std::string input, output;
   options.add_options()("input", po::value(&input)->required(), "stream ('-' = stdin)")(
-      "output,o", po::value(&output)->required(), "archive to write (*.h5)");
+      "output,o", po::value(&output)->required(), "archive to write (*.h5)")(
+      "compress", "shuffle + deflate every series: 10-25 % smaller, written several times slower");
   po::positional_options_description positional;
   positional.add("input", 1).add("output", 1);
   po::variables_map vm;
@@ -139,10 +141,12 @@ int pack(int argc, char** argv) {
     return exit_ok;
   refuse_overwriting(input, output);
   auto reader = open_reader(input);
-  auto writer = open_writer(output, Format::archive, reader->parameters());
-  copy_records(*reader, *writer, 0, std::numeric_limits<long>::max());
-  if (!reader->problem().empty()) writer->note_incomplete(reader->source() + ": " + reader->problem());
-  writer->close();
+  ArchiveLayout layout;
+  layout.compress = vm.count("compress") > 0;
+  ArchiveWriter writer(output, reader->parameters(), layout);
+  copy_records(*reader, writer, 0, std::numeric_limits<long>::max());
+  if (!reader->problem().empty()) writer.note_incomplete(reader->source() + ": " + reader->problem());
+  writer.close();
   report_tail(*reader);
   return exit_ok;
 }

@@ -100,6 +100,36 @@ print('max |F_fft - F_direct| =', d)
 sys.exit(0 if d < 0.02 and abs(a['F'][0] - 1) < 1e-12 else 1)"
 check persistence 0 "$analyze" persistence dense.h5 --json
 expect persistence-fit grep -q '"persistence_strain"' out.txt
+# Frames analysed on 2 threads give what 1 thread gives, byte for byte, in the same order
+# (61 frames, observables between them).
+for t in 1 2; do
+  check "tessellate-threads-$t" 0 "$analyze" tessellate dense.h5 --threads "$t" -o "tess$t.gs" --json
+  mv out.txt "tess$t.json"
+  check "correlate-threads-$t" 0 "$analyze" correlate dense.h5 --threads "$t" --json
+  mv out.txt "corr$t.json"
+  check "correlate-grains-threads-$t" 0 "$analyze" correlate tess.h5 --method grains --threads "$t" --json
+  mv out.txt "grains$t.json"
+  check "clusters-threads-$t" 0 "$analyze" clusters dense.h5 --threads "$t" --from-strain 0 --json
+  mv out.txt "clusters$t.json"
+done
+expect tessellate-threads-same-frames cmp -s tess1.gs tess2.gs
+expect tessellate-threads-same-report cmp -s tess1.json tess2.json
+expect correlate-threads-same cmp -s corr1.json corr2.json
+expect correlate-grains-threads-same cmp -s grains1.json grains2.json
+expect clusters-threads-same cmp -s clusters1.json clusters2.json
+# A damaged frame in the middle is reported as one thread reports it: the first in order.
+"$analyze" cat dense.h5 --frames 0:30 -o head.gs
+cp head.gs damaged.gs
+/usr/bin/python3 -c "
+import os
+size = os.path.getsize('damaged.gs')
+with open('damaged.gs', 'r+b') as f:
+    f.seek(size // 2); b = f.read(1); f.seek(size // 2); f.write(bytes([b[0] ^ 0xFF]))"
+check tessellate-damaged-1 0 "$analyze" tessellate damaged.gs --threads 1 -o d1.gs
+cp err.txt d1.err
+check tessellate-damaged-2 0 "$analyze" tessellate damaged.gs --threads 2 -o d2.gs
+expect tessellate-damaged-same-frames cmp -s d1.gs d2.gs
+expect tessellate-damaged-same-warning cmp -s d1.err err.txt
 "$sim" -N 300 --strain 0.5 --frame-every 0.1 -q -o - | "$analyze" tessellate - -o - | "$analyze" correlate - --json >pipe.json
 expect pipeline-correlate grep -q '"correlation_length"' pipe.json
 "$sim" -N 100 --strain 0.0002 --frame-every 0.00005 -q -o dilute.gs

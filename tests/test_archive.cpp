@@ -85,6 +85,30 @@ TEST(Archive, StreamToArchiveToStreamRoundTripsBitwise) {
             std::string(std::istreambuf_iterator<char>(b), {}));
 }
 
+TEST(Archive, EveryLayoutReadsBackTheSameRecords) {
+  // The default layout, the compressed one, and that of earlier archives (a chunk per contact
+  // row, deflated), with chunks smaller and larger than a frame's contacts.
+  test::TempDir dir;
+  const auto records = sample_records();
+  std::vector<ArchiveLayout> layouts(4);
+  layouts[1].compress = true;
+  layouts[2] = {.contact_rows = 1, .observable_rows = 256, .compress = true};
+  layouts[3] = {.contact_rows = 3, .observable_rows = 1, .compress = false};
+  for (std::size_t k = 0; k < layouts.size(); ++k) {
+    const auto path = dir / ("run" + std::to_string(k) + ".h5");
+    {
+      ArchiveWriter archive(path, {{"seed", "42"}}, layouts[k]);
+      for (const auto& r : records) archive.write(r);
+      archive.close();
+    }
+    ArchiveReader reader(path);
+    EXPECT_EQ(read_all(reader), records) << "layout " << k;
+    // Frames at random, against their chunks' edges.
+    EXPECT_EQ(reader.read_frame(2), std::get<Frame>(records[4])) << "layout " << k;
+    EXPECT_EQ(reader.read_frame(0), std::get<Frame>(records[0])) << "layout " << k;
+  }
+}
+
 TEST(Archive, RandomAccessReadsTheRequestedFrame) {
   test::TempDir dir;
   const auto records = sample_records();

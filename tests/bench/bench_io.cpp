@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
                              for (int k = 0; k < count; ++k) w.write(frames[k]);
                              w.close();
                            }) / count;
-      const double read = best_of(tries, [&] {
+      const double read = best_of(tries, [&] {  // the file is in the page cache: no disk
                             ArchiveReader r(path);
                             for (std::size_t k = 0; k < r.frame_count(); ++k) {
                               const Frame got = r.read_frame(k);
@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
                             }
                           }) / count;
       row(std::string("archive write, ") + l.name, write, true);
+      std::printf("%-8zu %-9zu %-26s %12.3f   (bytes on disk / raw bytes)\n", n, frame.contacts.size(),
+                  (std::string("size, ") + l.name).c_str(),
+                  double(std::filesystem::file_size(path)) / (count * bytes));
       row(std::string("archive read, ") + l.name, read, true);
       if (l.name == std::string("default")) {
         read_default = read;
