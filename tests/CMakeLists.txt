@@ -36,6 +36,7 @@ gs_test(test_tessellation unit test_tessellation.cpp)
 gs_test(test_analysis unit test_analysis.cpp)
 gs_test(test_structure unit test_structure.cpp)
 gs_test(test_laws unit test_laws.cpp)
+gs_test(test_pipeline unit test_pipeline.cpp)
 
 # The fuzz targets (tests/fuzz/; tests/fuzz/run_fuzz.sh builds them with libFuzzer and fuzzes):
 # here each runs over its committed corpus, as a unit test, without a fuzzing compiler.
