@@ -63,24 +63,45 @@ bool ContactClusters::bonds(const Frame& frame, std::size_t c) {
   return false;
 }
 
-void ContactClusters::add(const Frame& frame) {
+namespace {
+
+/// The components of the contacts c of a frame for which bonds(c) holds.
+template <class Bonds>
+PeriodicComponents connect(const Frame& frame, Bonds&& bonds) {
   frame.validate();
+  PeriodicComponents network(frame.size());
+  const ContactList& contacts = frame.contacts;
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    if (!bonds(c)) continue;
+    const std::uint32_t i = contacts.i[c], j = contacts.j[c];
+    network.bond(i, j, frame.box.minimum_image_shift(frame.position[j] - frame.position[i]));
+  }
+  network.finish();
+  return network;
+}
+
+}  // namespace
+
+std::optional<PeriodicComponents> ContactClusters::network(const Frame& frame) const {
+  if (m_rule == BondRule::lasting) return std::nullopt;
+  const bool tensile = m_rule == BondRule::tensile;
+  return connect(frame, [&](std::size_t c) { return !tensile || frame.contacts.normal_force[c] < 0; });
+}
+
+void ContactClusters::add(const Frame& frame) { add(frame, network(frame)); }
+
+void ContactClusters::add(const Frame& frame, std::optional<PeriodicComponents> built) {
   if (!m_frames.empty() && !(frame.strain > m_frames.back().strain))
     throw InputError("frame at step " + std::to_string(frame.step) + ": strain " +
                      show(frame.strain) + " does not follow " + show(m_frames.back().strain));
   const std::size_t n = frame.size();
-  PeriodicComponents network(n);
-  const ContactList& contacts = frame.contacts;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
-    if (!bonds(frame, c)) continue;
-    const std::uint32_t i = contacts.i[c], j = contacts.j[c];
-    network.bond(i, j, frame.box.minimum_image_shift(frame.position[j] - frame.position[i]));
-  }
-  if (m_rule == BondRule::lasting)  // forget contacts that ended, so the table stays small
+  if (!built) {  // lasting bonds: the ages of the contacts, frame after frame
+    built = connect(frame, [&](std::size_t c) { return bonds(frame, c); });
+    // Forget contacts that ended, so the table stays small.
     std::erase_if(m_ages, [&](const auto& entry) { return entry.second.last != m_frames.size(); });
-  network.finish();
-  m_labels = network.labels();
-  m_components = network.components();
+  }
+  m_labels = built->labels();
+  m_components = built->components();
 
   std::vector<double> mass(m_components.size(), 0.0);
   double total_mass = 0.0;

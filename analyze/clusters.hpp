@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -65,6 +66,12 @@ class ContactClusters {
 
   /// Frames must come in increasing strain; grains are matched across frames by id.
   void add(const Frame& frame);
+  /// The contact network of a frame for the rules that need no history (contact, tensile):
+  /// the part of add() that frames can take in parallel (thread-safe). For `lasting` it is
+  /// empty and add() builds it, in order.
+  std::optional<PeriodicComponents> network(const Frame& frame) const;
+  /// add() with the network of that frame from network().
+  void add(const Frame& frame, std::optional<PeriodicComponents> network);
   /// Ends the lifetime tracking (clusters still alive are censored).
   void finish();
 

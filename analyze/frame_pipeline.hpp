@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <exception>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -31,7 +32,7 @@ inline unsigned worker_count(unsigned requested) {
 /// * `compute` runs without it, and must only touch the frame, the state of its `worker`
 ///   (0 .. threads-1) and what is read-only during the run. The first wanted frame is computed
 ///   alone, before any other: a setup made by the first frame (a grid fixed by it) is made once.
-/// * At most `threads` frames are in memory at once.
+/// * At most 2 × `threads` frames are read and not yet consumed at once.
 /// * An exception (of the reader, `compute` or `consume`) stops the run and is rethrown here,
 ///   the first one in the trajectory's order, as one thread would have thrown it.
 template <class Result>
@@ -51,65 +52,75 @@ void map_frames(TrajectoryReader& reader, unsigned threads,
     }
     return;
   }
+  // What each record's worker left for consume, by the record's index in the trajectory.
+  struct Done {
+    std::optional<Record> record;
+    std::optional<Result> result;
+    std::exception_ptr error;
+    bool computed = false;
+  };
   std::mutex io;                     // the reader, consume and the fields below
-  std::condition_variable turn;      // a change of `consumed`, `first_done` or `stop`
-  std::size_t read = 0, consumed = 0;
+  std::condition_variable turn;      // a change of `in_flight`, `first_done` or `stop`
+  std::map<std::size_t, Done> done;  // records not yet consumed, whose work is over
+  std::size_t read = 0, consumed = 0, in_flight = 0;  // frames computed and not yet consumed
+  const std::size_t most_in_flight = 2 * std::size_t(threads);
   bool end = false, stop = false, frame_seen = false, first_done = false;
   std::exception_ptr failure;        // the first failure in the trajectory's order
-  auto work = [&](unsigned worker) {
-    for (;;) {
-      std::optional<Record> record;
-      std::exception_ptr error;
-      std::size_t index = 0;
-      bool first = false, computed = false;
-      {
-        std::unique_lock lock(io);
-        if (end || stop) return;
-        index = read++;
-        try {
-          record = reader.next();
-          if (!record) end = true;
-        } catch (...) {
-          error = std::current_exception();
-          end = true;
-        }
-        try {
-          computed = record && is_wanted(*record);
-        } catch (...) {
-          error = std::current_exception();
-          end = true;
-        }
-        if (computed) {
-          first = !frame_seen;
-          frame_seen = true;
-          if (!first) turn.wait(lock, [&] { return first_done || stop; });
+  // Under the lock: hands every finished record that is next in order to consume. Whoever
+  // finishes a record drains, so no worker waits for another's frame to be its turn.
+  auto drain = [&] {
+    for (auto next = done.begin(); next != done.end() && next->first == consumed; next = done.begin()) {
+      Done item = std::move(next->second);
+      done.erase(next);
+      if (!stop) {
+        if (!item.error && item.record) try {
+            consume(*item.record, item.result);
+          } catch (...) {
+            item.error = std::current_exception();
+          }
+        if (item.error) {
+          failure = item.error;
+          stop = true;
         }
       }
-      std::optional<Result> result;
-      if (!error && computed) try {
-          result.emplace(compute(std::get<Frame>(*record), worker));
-        } catch (...) {
-          error = std::current_exception();
-        }
-      std::unique_lock lock(io);
-      if (first) {
-        first_done = true;
-        turn.notify_all();
-      }
-      turn.wait(lock, [&] { return consumed == index || stop; });
-      if (stop) return;
-      if (!error && record) try {
-          consume(*record, result);
-        } catch (...) {
-          error = std::current_exception();
-        }
-      if (error) {
-        failure = error;
-        stop = true;
-      }
+      if (item.computed) --in_flight;
       ++consumed;
-      turn.notify_all();
-      if (!record) return;
+    }
+    turn.notify_all();
+  };
+  auto work = [&](unsigned worker) {
+    std::unique_lock lock(io);
+    for (;;) {
+      turn.wait(lock, [&] { return end || stop || in_flight < most_in_flight; });
+      if (end || stop) return;
+      const std::size_t index = read++;
+      Done item;
+      bool first = false;
+      try {
+        item.record = reader.next();
+        if (!item.record) end = true;
+        item.computed = item.record && is_wanted(*item.record);
+      } catch (...) {
+        item.error = std::current_exception();
+        item.computed = false;
+        end = true;
+      }
+      if (item.computed) {
+        ++in_flight;
+        first = !frame_seen;
+        frame_seen = true;
+        if (!first) turn.wait(lock, [&] { return first_done || stop; });
+        lock.unlock();
+        try {
+          item.result.emplace(compute(std::get<Frame>(*item.record), worker));
+        } catch (...) {
+          item.error = std::current_exception();
+        }
+        lock.lock();
+        if (first) first_done = true;
+      }
+      done.emplace(index, std::move(item));
+      drain();
     }
   };
   std::vector<std::thread> team;

@@ -98,18 +98,23 @@ int clusters(int argc, char** argv) {
   const unsigned workers = worker_count(threads);
   TessellationPool pool(margin, workers);
   auto reader = open_reader(input);
-  // The voids (a tessellation each) in parallel; the clusters, which follow one another
-  // from frame to frame, in order.
-  map_frames<std::optional<VoidRegions::Found>>(
+  // The networks and the voids (a tessellation each) in parallel; what follows clusters from
+  // frame to frame (their lifetimes, lasting bonds), in order.
+  struct Found {
+    std::optional<PeriodicComponents> network;
+    std::optional<VoidRegions::Found> voids;
+  };
+  map_frames<Found>(
       *reader, workers,
-      [&](Frame& frame, unsigned worker) -> std::optional<VoidRegions::Found> {
-        if (!voids) return std::nullopt;
-        return regions.find(frame, pool.compute(frame, worker));
+      [&](Frame& frame, unsigned worker) {
+        Found found{clusters.network(frame), std::nullopt};
+        if (voids) found.voids = regions.find(frame, pool.compute(frame, worker));
+        return found;
       },
-      [&](Record& record, std::optional<std::optional<VoidRegions::Found>>& found) {
+      [&](Record& record, std::optional<Found>& found) {
         if (!found) return;
-        clusters.add(std::get<Frame>(record));
-        if (*found) regions.add(std::move(**found));
+        clusters.add(std::get<Frame>(record), std::move(found->network));
+        if (found->voids) regions.add(std::move(*found->voids));
       },
       [&](const Frame& frame) { return frame.strain >= start; });
   report_tail(*reader);

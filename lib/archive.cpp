@@ -155,6 +155,8 @@ void ArchiveWriter::create_series(Series series) {
     dims[0] = 0;
     Extendible set;
     set.inner.assign(dims.begin() + 1, dims.end());
+    set.row_bytes = H5Tget_size(file_type(d.type));
+    for (hsize_t c : set.inner) set.row_bytes *= c;
     std::vector<hsize_t> max_dims = dims, chunk = dims;
     max_dims[0] = H5S_UNLIMITED;
     // A chunk per frame for per-grain data (a frame is read whole, a series frame by frame);
@@ -201,6 +203,28 @@ void ArchiveWriter::create_series(Series series) {
 void ArchiveWriter::append(std::string_view path, const void* data, hsize_t rows) {
   Extendible& set = m_sets.at(path);
   if (rows == 0) return;
+  // A series of scalars (at most four numbers a row) waits for a chunk's worth of rows.
+  if (set.row_bytes <= 32 && schema::find(path).series != Series::contact) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    set.pending.insert(set.pending.end(), bytes, bytes + rows * set.row_bytes);
+    if (set.pending.size() >= m_layout.observable_rows * set.row_bytes) {
+      write_rows(set, path, set.pending.data(), set.pending.size() / set.row_bytes);
+      set.pending.clear();
+    }
+    return;
+  }
+  write_rows(set, path, data, rows);
+}
+
+void ArchiveWriter::write_pending() {
+  for (auto& [path, set] : m_sets)
+    if (!set.pending.empty()) {
+      write_rows(set, path, set.pending.data(), set.pending.size() / set.row_bytes);
+      set.pending.clear();
+    }
+}
+
+void ArchiveWriter::write_rows(Extendible& set, std::string_view path, const void* data, hsize_t rows) {
   std::vector<hsize_t> dims{set.rows + rows};
   dims.insert(dims.end(), set.inner.begin(), set.inner.end());
   const std::string where = m_temp + ": dataset " + std::string(path);
@@ -317,6 +341,14 @@ void ArchiveWriter::note_incomplete(const std::string& problem) {
 
 void ArchiveWriter::close() {
   if (!m_file) return;
+  try {
+    write_pending();
+  } catch (...) {
+    m_sets.clear();
+    m_file.reset();
+    std::remove(m_temp.c_str());
+    throw;
+  }
   errno = 0;
   m_sets.clear();
   const herr_t flushed = H5Fflush(m_file.get(), H5F_SCOPE_GLOBAL);
@@ -486,12 +518,15 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
   m_grains = grains;
   m_has_field = has_frames && h5::exists(f, "/particles/disks/local_solid_fraction/value");
   auto read_all = [&](std::string_view name, auto& vector, hsize_t count) {
-    vector.resize(count * (name.ends_with("stress/value") ? 4 : 1));
+    vector.resize(count * (name.ends_with("stress/value") || name.ends_with("edges/value") ? 4 : 1));
     read_rows(name, 0, count, vector.data(), path + ": " + std::string(name));
   };
   if (has_frames) {
     read_all("/particles/disks/position/step", m_frame_step, frames);
     read_all("/particles/disks/position/time", m_frame_time, frames);
+    read_all("/particles/disks/box/edges/value", m_edges, frames);
+    read_all("/particles/disks/box/lees_edwards_offset/value", m_box_offset, frames);
+    read_all("/particles/disks/box/strain/value", m_strain, frames);
     read_all("/contacts/offset", m_offset, frames + 1);
     read_all("/particles/disks/radius", m_radius, grains);
     read_all("/particles/disks/mass", m_mass, grains);
@@ -540,12 +575,10 @@ Frame ArchiveReader::read_frame(std::size_t index) const {
   Frame frame;
   frame.step = m_frame_step[index];
   frame.time = m_frame_time[index];
-  double edges[4], offset;
-  read("/particles/disks/box/edges/value", index, 1, edges);
-  read("/particles/disks/box/lees_edwards_offset/value", index, 1, &offset);
-  read("/particles/disks/box/strain/value", index, 1, &frame.strain);
+  const double* edges = &m_edges[4 * index];
+  frame.strain = m_strain[index];
   try {
-    frame.box = Box(edges[0], edges[3], offset);
+    frame.box = Box(edges[0], edges[3], m_box_offset[index]);
   } catch (const UsageError& e) {
     throw InputError(at + "/particles/disks/box/edges/value: " + e.what());
   }

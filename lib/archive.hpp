@@ -55,9 +55,15 @@ class ArchiveWriter final : public TrajectoryWriter {
     h5::Handle dataset;
     std::vector<hsize_t> inner;  ///< dimensions after the leading (growing) one
     hsize_t rows = 0;
+    std::size_t row_bytes = 0;
+    /// Rows of a series of scalars (a clock, the box, an observable) not yet written: they
+    /// are written a chunk at a time, not one call of HDF5 per row.
+    std::vector<unsigned char> pending;
   };
   void create_series(schema::Series series);
   void append(std::string_view path, const void* data, hsize_t rows);
+  void write_rows(Extendible& set, std::string_view path, const void* data, hsize_t rows);
+  void write_pending();
   std::string m_path;
   std::string m_temp;
   ArchiveLayout m_layout;
@@ -108,6 +114,8 @@ class ArchiveReader final : public TrajectoryReader {
   std::size_t m_grains = 0;
   std::vector<std::int64_t> m_frame_step;
   std::vector<double> m_frame_time;
+  /// The frames' boxes (edges, 4 a frame), offsets and strains, read at open.
+  std::vector<double> m_edges, m_box_offset, m_strain;
   std::vector<std::int64_t> m_offset;
   std::vector<double> m_radius, m_mass;
   std::vector<std::int64_t> m_id;
