@@ -401,7 +401,7 @@ void ArchiveReader::open_set(std::string_view name) {
 /// Reads rows [start, start + count) of a dataset whose other dimensions are read whole. The
 /// chunks they lie in are checked first: HDF5 1.10 trusts a chunk's stored size, and a damaged
 /// one makes its filters (the checksum, inflate) read past their buffer (found by fuzzing). A
-/// stored chunk must fit in the file, be no larger than its raw bytes allow after deflate, and
+/// stored chunk must be no larger than the file and than its raw bytes allow after deflate, and
 /// hold at least its checksum.
 void ArchiveReader::read_rows(std::string_view name, hsize_t start, hsize_t count, void* out,
                               const std::string& what) const {
@@ -414,13 +414,15 @@ void ArchiveReader::read_rows(std::string_view name, hsize_t start, hsize_t coun
     std::vector<hsize_t> at(dims.size(), 0);
     for (hsize_t row = start - start % set.chunk_rows; row < start + count; row += set.chunk_rows) {
       at[0] = row;
-      unsigned mask = 0;
-      haddr_t address = 0;
+      // The stored size by coordinates (a lookup in the chunk index): H5Dget_chunk_info_by_coord,
+      // which also gives the address, walks every chunk, and made an archive with a chunk per
+      // contact 13 times slower to read. A chunk past the end of the file reads as zeros and
+      // fails its checksum.
       hsize_t stored = 0;
-      if (H5Dget_chunk_info_by_coord(dataset, at.data(), &mask, &address, &stored) < 0)
+      if (H5Dget_chunk_storage_size(dataset, at.data(), &stored) < 0)
         throw InputError(what + ": damaged chunk index");
-      if (address == HADDR_UNDEF) continue;  // never written: read as fill values
-      if (stored < 4 || stored > most || address > m_file_size || stored > m_file_size - address)
+      if (stored == 0) continue;  // never written: read as fill values
+      if (stored < 4 || stored > most || stored > m_file_size)
         throw InputError(what + ": damaged chunk (stored size " + std::to_string(stored) + " bytes)");
     }
   }

@@ -67,28 +67,29 @@ struct Layout {
 
 }  // namespace
 
-/// Reading and the kernels over every frame of one archive, each on its own (seconds).
+/// Reading and the kernels over every frame of one archive, frame by frame, each timed on its
+/// own (seconds): the baselines of the whole commands.
 int over(const std::string& path) {
   ArchiveReader reader(path);
-  std::vector<Frame> frames;
-  const auto start = Clock::now();
-  for (std::size_t k = 0; k < reader.frame_count(); ++k) frames.push_back(reader.read_frame(k));
-  const double read = std::chrono::duration<double>(Clock::now() - start).count();
   analyze::RadicalTessellation tessellation;
-  double tessellate = 0, correlate = 0;
-  for (const auto& f : frames) {
-    auto t0 = Clock::now();
+  double read = 0, tessellate = 0, correlate = 0;
+  for (std::size_t k = 0; k < reader.frame_count(); ++k) {
+    const auto t0 = Clock::now();
+    const Frame f = reader.read_frame(k);
+    const auto t1 = Clock::now();
     tessellation.compute(f);
-    auto t1 = Clock::now();
+    const auto t2 = Clock::now();
     analyze::SolidFractionCorrelation c(0.25, 10.0);
     const auto& nu = tessellation.solid_fractions();
     c.add(f, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
-    auto t2 = Clock::now();
-    tessellate += std::chrono::duration<double>(t1 - t0).count();
-    correlate += std::chrono::duration<double>(t2 - t1).count();
+    const auto t3 = Clock::now();
+    read += std::chrono::duration<double>(t1 - t0).count();
+    tessellate += std::chrono::duration<double>(t2 - t1).count();
+    correlate += std::chrono::duration<double>(t3 - t2).count();
   }
-  std::printf("frames %zu grains %zu read %.3f s tessellation %.3f s correlation %.3f s\n",
-              frames.size(), reader.grain_count(), read, tessellate, correlate);
+  std::printf("in process, %zu frames of %zu grains: reading %.3f s, tessellation %.3f s, "
+              "tessellation + correlation %.3f s\n",
+              reader.frame_count(), reader.grain_count(), read, tessellate, tessellate + correlate);
   return 0;
 }
 

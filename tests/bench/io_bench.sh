@@ -69,15 +69,32 @@ EOF
 read_s=$(seconds /usr/bin/python3 "$work/read_all.py" "$run")
 echo "h5py, every dataset whole: $read_s s, $(/usr/bin/python3 -c "print('%.0f' % ($raw / $read_s / 1e6))") MB/s of raw data"
 printf '%-40s %10s\n' command seconds
-for cmd in "info $run" "cat $run -o $work/copy.h5" "persistence $run" \
-           "tessellate $run -o $work/tess.h5 --threads 1" "tessellate $run -o $work/tess.h5 --threads 2" \
-           "tessellate $run --threads 1" "tessellate $run --threads 2" \
-           "correlate $run --threads 1" "correlate $run --threads 2" \
-           "clusters $run --from-strain 0 --threads 1" "clusters $run --from-strain 0 --threads 2"; do
+for cmd in "info $run" "cat $run -o $work/copy.gs" "persistence $run" \
+           "tessellate $run -o $work/tess.h5 --threads 1" "tessellate $run -o $work/tess.h5 --threads 2"; do
   # shellcheck disable=SC2086
   printf '%-40s %10s\n' "${cmd//$work\//}" "$(seconds "$analyze" $cmd)"
 done
-rm -f "$work/copy.h5" "$work/tess.h5"
+# 1 and 2 threads interleaved, and two 1-thread runs at once: what the two cores give to
+# independent work, the ceiling of any 2-thread speed-up in this sitting.
+pair() { "$@" & "$@"; wait; }
+printf '%-40s %8s %8s %8s %8s %8s\n' command 1-thread 2-thread speed-up 2-procs ceiling
+for cmd in "tessellate $run" "correlate $run" "clusters $run --from-strain 0"; do
+  one="" two="" both=""
+  for _ in $(seq "$repeat"); do
+    # shellcheck disable=SC2086
+    one="$one $(REPEAT=1 seconds "$analyze" $cmd --threads 1)"
+    # shellcheck disable=SC2086
+    two="$two $(REPEAT=1 seconds "$analyze" $cmd --threads 2)"
+    # shellcheck disable=SC2086
+    both="$both $(REPEAT=1 seconds pair "$analyze" $cmd --threads 1)"
+  done
+  one=$(printf '%s\n' $one | sort -g | head -1)
+  two=$(printf '%s\n' $two | sort -g | head -1)
+  both=$(printf '%s\n' $both | sort -g | head -1)
+  printf '%-40s %8s %8s %8s %8s %8s\n' "${cmd//$work\//}" "$one" "$two" "$(ratio "$one" "$two")" "$both" \
+    "$(ratio "2 * $one" "$both")"
+done
+rm -f "$work/copy.gs" "$work/tess.h5"
 
 echo "## gs-sim output, N = 16000, strain 2 from the dense state, 2 threads"
 dflt=$(seconds "$sim" --init "$prep" --strain 2 -q -o "$work/out.h5")
