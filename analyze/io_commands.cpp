@@ -131,7 +131,7 @@ int pack(int argc, char** argv) {
   std::string input, output;
   options.add_options()("input", po::value(&input)->required(), "stream ('-' = stdin)")(
       "output,o", po::value(&output)->required(), "archive to write (*.h5)")(
-      "compress", "shuffle + deflate every series: 10-25 % smaller, written several times slower");
+      "compress", "shuffle + deflate every series: a quarter smaller, written 15 and read 3.6 times slower");
   po::positional_options_description positional;
   positional.add("input", 1).add("output", 1);
   po::variables_map vm;

@@ -27,8 +27,8 @@ struct ArchiveLayout {
   hsize_t contact_rows = 16384;
   /// Samples of /observables/* per chunk.
   hsize_t observable_rows = 1024;
-  /// Shuffle + deflate (level 1) on every series. Off by default: it saves 8-10 % on the
-  /// floating-point data for a write 10-30 times slower.
+  /// Shuffle + deflate (level 1) on every series. Off by default: it saves a quarter of the
+  /// file for a write 15 times and a read 3.6 times slower (16000 grains).
   bool compress = false;
 };
 
