@@ -213,12 +213,12 @@ GrainCorrelation::Terms GrainCorrelation::terms(const Frame& frame, const std::v
   const Box& box = frame.box;
   const double reach = std::min(m_max_radius, 0.5 * std::min(box.length(), box.height()));
   const double reach2 = reach * reach, inverse_bin = 1.0 / m_bin;
-  auto pair = [&](std::size_t i, std::size_t j) {
-    const double r2 = norm2(box.minimum_image(frame.position[j] - frame.position[i]));
+  auto pair = [&](Vec2 ri, double di, Vec2 rj, double dj) {
+    const double r2 = norm2(box.minimum_image(rj - ri));
     if (r2 >= reach2) return;
     const auto b = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
     if (b >= bins) return;
-    t.sum[b] += delta[i] * delta[j];
+    t.sum[b] += di * dj;
     t.count[b] += 1.0;
   };
   // Cells at least `reach` wide: a grain's partners within reach lie in the 3 x 3 cells around
@@ -227,11 +227,14 @@ GrainCorrelation::Terms GrainCorrelation::terms(const Frame& frame, const std::v
   const int nx = static_cast<int>(box.length() / reach), ny = static_cast<int>(box.height() / reach);
   if (nx < 3 || ny < 3) {
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j) pair(i, j);
+      for (std::size_t j = i + 1; j < n; ++j) pair(frame.position[i], delta[i], frame.position[j], delta[j]);
   } else {
+    // The grains in the order of their cells, positions and fluctuations copied in that
+    // order: a cell's neighbours are then near in memory (in the order of the frame they were
+    // scattered, and a million grains ran 2.4 times slower per grain than 10^5).
     const double wx = box.length() / nx, wy = box.height() / ny;
     auto column = [&](double x) { return static_cast<int>(std::floor(x / wx)); };
-    std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny + 1, 0), cell(n), sorted(n);
+    std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny + 1, 0), cell(n);
     for (std::size_t k = 0; k < n; ++k) {
       const int cx = std::clamp(column(frame.position[k].x), 0, nx - 1);
       const int cy = std::clamp(static_cast<int>(frame.position[k].y / wy), 0, ny - 1);
@@ -239,23 +242,31 @@ GrainCorrelation::Terms GrainCorrelation::terms(const Frame& frame, const std::v
       ++start[cell[k] + 1];
     }
     for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<Vec2> position(n);
+    std::vector<double> fluctuation(n);
     {
       std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t k = 0; k < n; ++k) sorted[fill[cell[k]]++] = static_cast<std::uint32_t>(k);
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t at = fill[cell[k]]++;
+        position[at] = frame.position[k];
+        fluctuation[at] = delta[k];
+      }
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      const int row = static_cast<int>(cell[i] / static_cast<std::uint32_t>(nx));
-      box.for_each_adjacent_row(row, ny, [&](int r, double shift) {
-        // The row's images lie shifted by `shift`: its columns around x_i − shift.
-        const int centre = column(frame.position[i].x - shift);
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int c = ((centre + dc) % nx + nx) % nx;
-          const auto at = static_cast<std::size_t>(r * nx + c);
-          for (std::uint32_t s = start[at]; s < start[at + 1]; ++s)
-            if (sorted[s] > i) pair(i, sorted[s]);
-        }
-      });
-    }
+    for (int row = 0; row < ny; ++row)
+      for (int col = 0; col < nx; ++col) {
+        const auto here = static_cast<std::size_t>(row * nx + col);
+        for (std::uint32_t a = start[here]; a < start[here + 1]; ++a)
+          box.for_each_adjacent_row(row, ny, [&](int r, double shift) {
+            // The row's images lie shifted by `shift`: its columns around x − shift.
+            const int centre = column(position[a].x - shift);
+            for (int dc = -1; dc <= 1; ++dc) {
+              const int c = ((centre + dc) % nx + nx) % nx;
+              const auto at = static_cast<std::size_t>(r * nx + c);
+              for (std::uint32_t o = std::max(start[at], a + 1); o < start[at + 1]; ++o)
+                pair(position[a], fluctuation[a], position[o], fluctuation[o]);
+            }
+          });
+      }
   }
   for (std::size_t b = 0; b < bins; ++b)
     if (t.count[b] > 0) t.sum[b] /= t.count[b] * variance;

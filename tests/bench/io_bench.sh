@@ -58,6 +58,7 @@ print(total)
 EOF
 )
 echo "archive $(du -b "$run" | cut -f1) bytes on disk, $raw bytes of raw data"
+h5dump -p -H -d /contacts/pair "$run" | sed -n '3,10p'  # many contacts a chunk
 "$build/tests/bench_io" --over "$run"
 cat >"$work/read_all.py" <<'EOF'
 import sys, h5py
