@@ -157,7 +157,7 @@ int tessellate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, output;
   double margin = 0.0;
-  unsigned threads = 0;
+  long threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "output,o", po::value(&output), "write the frames with nu_i (stream, '-' = stdout, or *.h5)")(
       "margin", po::value(&margin), "image margin around the cell, in d (0: automatic, widened until verified)")(
@@ -242,7 +242,7 @@ int correlate(int argc, char** argv) {
   po::options_description options("options");
   std::string input, method = "fft";
   double spacing = 0.25, max_radius = 10.0, fit_min = -1.0, margin = 0.0, from_strain = -INFINITY;
-  unsigned threads = 0;
+  long threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "spacing", po::value(&spacing), "grid spacing in d (default d/4; grains: distance bin, default d/10)")(
       "max-radius", po::value(&max_radius), "largest R of F(R), in d")(

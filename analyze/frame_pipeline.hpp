@@ -9,16 +9,22 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
+#include "error.hpp"
 #include "trajectory.hpp"
 
 namespace gs::analyze {
 
-/// The threads a command uses: `requested`, or every core when 0.
-inline unsigned worker_count(unsigned requested) {
-  return requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+/// The threads a command uses: `requested` (--threads), or every core when 0. Throws
+/// UsageError outside [0, 1024].
+inline unsigned worker_count(long requested) {
+  if (requested < 0 || requested > 1024)
+    throw UsageError("--threads must be between 0 (every core) and 1024; got " + std::to_string(requested));
+  return requested > 0 ? static_cast<unsigned>(requested) : std::max(1u, std::thread::hardware_concurrency());
 }
 
 /// Reads the records of `reader` and runs `compute(frame, worker)` on each frame that `wanted`
@@ -124,7 +130,17 @@ void map_frames(TrajectoryReader& reader, unsigned threads,
     }
   };
   std::vector<std::thread> team;
-  for (unsigned w = 1; w < threads; ++w) team.emplace_back(work, w);
+  try {
+    for (unsigned w = 1; w < threads; ++w) team.emplace_back(work, w);
+  } catch (const std::system_error& e) {  // no more threads: stop those started, then report
+    {
+      std::lock_guard lock(io);
+      stop = true;
+    }
+    turn.notify_all();
+    for (auto& t : team) t.join();
+    throw InputError("cannot start " + std::to_string(threads) + " threads: " + e.what());
+  }
   work(0);
   for (auto& t : team) t.join();
   if (failure) std::rethrow_exception(failure);

@@ -65,7 +65,7 @@ int clusters(int argc, char** argv) {
   std::string input, rule_name = "contact";
   double duration = 1.0, threshold = 0.5, from_strain = 0.0, margin = 0.0;
   std::size_t tracked = 10;
-  unsigned threads = 0;
+  long threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "bond", po::value(&rule_name)->default_value("contact"),
       "bond rule: contact (every contact), tensile (f_n < 0) or lasting (present over --duration)")(

@@ -112,6 +112,8 @@ for t in 1 2; do
   check "clusters-threads-$t" 0 "$analyze" clusters dense.h5 --threads "$t" --from-strain 0 --json
   mv out.txt "clusters$t.json"
 done
+check threads-negative 2 "$analyze" tessellate dense.h5 --threads -1
+check threads-too-many 2 "$analyze" correlate dense.h5 --threads 5000
 expect tessellate-threads-same-frames cmp -s tess1.gs tess2.gs
 expect tessellate-threads-same-report cmp -s tess1.json tess2.json
 expect correlate-threads-same cmp -s corr1.json corr2.json
