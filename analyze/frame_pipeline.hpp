@@ -64,11 +64,12 @@ void map_frames(TrajectoryReader& reader, unsigned threads,
     std::optional<Result> result;
     std::exception_ptr error;
     bool computed = false;
+    bool frame = false;  ///< counted in `in_flight` until consumed
   };
   std::mutex io;                     // the reader, consume and the fields below
   std::condition_variable turn;      // a change of `in_flight`, `first_done` or `stop`
   std::map<std::size_t, Done> done;  // records not yet consumed, whose work is over
-  std::size_t read = 0, consumed = 0, in_flight = 0;  // frames computed and not yet consumed
+  std::size_t read = 0, consumed = 0, in_flight = 0;  // frames read and not yet consumed
   const std::size_t most_in_flight = 2 * std::size_t(threads);
   bool end = false, stop = false, frame_seen = false, first_done = false;
   std::exception_ptr failure;        // the first failure in the trajectory's order
@@ -89,7 +90,7 @@ void map_frames(TrajectoryReader& reader, unsigned threads,
           stop = true;
         }
       }
-      if (item.computed) --in_flight;
+      if (item.frame) --in_flight;
       ++consumed;
     }
     turn.notify_all();
@@ -105,6 +106,8 @@ void map_frames(TrajectoryReader& reader, unsigned threads,
       try {
         item.record = reader.next();
         if (!item.record) end = true;
+        item.frame = item.record && std::holds_alternative<Frame>(*item.record);
+        if (item.frame) ++in_flight;
         item.computed = item.record && is_wanted(*item.record);
       } catch (...) {
         item.error = std::current_exception();
@@ -112,7 +115,6 @@ void map_frames(TrajectoryReader& reader, unsigned threads,
         end = true;
       }
       if (item.computed) {
-        ++in_flight;
         first = !frame_seen;
         frame_seen = true;
         if (!first) turn.wait(lock, [&] { return first_done || stop; });
