@@ -124,6 +124,31 @@ void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first
   }
 }
 
+/// The frames [first, last) every `stride` that --frames selects from `input`. A file's frames
+/// are counted first (negative indices count from the end, and a range past the end is seen);
+/// stdin can be read only once, so there a negative index is refused. A range that selects
+/// no frame is an error, before any output is written.
+void select_frames(const std::string& input, const std::string& range, long& first, long& last,
+                   long& stride) {
+  first = 0;
+  last = std::numeric_limits<long>::max();
+  stride = 1;
+  if (range.empty()) return;
+  long count = std::numeric_limits<long>::max();
+  if (input == "-") {
+    if (range.find('-') != std::string::npos) throw UsageError("negative frame indices need a file, not stdin");
+  } else {
+    auto counter = open_reader(input);
+    count = 0;
+    while (auto record = counter->next())
+      if (std::holds_alternative<Frame>(*record)) ++count;
+  }
+  parse_range(range, count, first, last, stride);
+  if (first >= last)
+    throw UsageError("--frames " + range + " selects no frame" +
+                     (input == "-" ? std::string() : " of the " + std::to_string(count) + " in " + input));
+}
+
 }  // namespace
 
 int pack(int argc, char** argv) {
@@ -166,21 +191,9 @@ int cat(int argc, char** argv) {
                          "them.",
              options, positional, vm))
     return exit_ok;
+  long first = 0, last = 0, stride = 1;
+  select_frames(input, range, first, last, stride);
   auto reader = open_reader(input);
-  long first = 0, last = std::numeric_limits<long>::max(), stride = 1;
-  if (!range.empty()) {
-    // A negative index counts from the end, so the frames are counted first; stdin can be
-    // read only once.
-    long count = std::numeric_limits<long>::max();
-    if (range.find('-') != std::string::npos) {
-      if (input == "-") throw UsageError("negative frame indices need a file, not stdin");
-      auto counter = open_reader(input);
-      count = 0;
-      while (auto record = counter->next())
-        if (std::holds_alternative<Frame>(*record)) ++count;
-    }
-    parse_range(range, count, first, last, stride);
-  }
   refuse_overwriting(input, output);
   StreamWriter writer(output, reader->parameters());
   copy_records(*reader, writer, first, last, stride);
@@ -216,7 +229,7 @@ int export_frames(int argc, char** argv) {
       "output,o", po::value(&output), "file to write (default '-' = stdout)")(
       "format", po::value(&format), "lammps (dump + dump local) or xyz (extended XYZ)")(
       "contacts", po::value(&contacts), "also write contacts as a LAMMPS dump local to this file")(
-      "frames", po::value(&range), "frame range A:B (half-open, non-negative)");
+      "frames", po::value(&range), "frame range A:B (half-open; negative counts from the end)");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
@@ -228,8 +241,9 @@ int export_frames(int argc, char** argv) {
     throw UsageError("--format must be lammps or xyz; got '" + format + "'");
   if (!contacts.empty() && format != "lammps")
     throw UsageError("--contacts needs --format lammps");
-  long first = 0, last = std::numeric_limits<long>::max();
-  if (!range.empty()) parse_range(range, std::numeric_limits<long>::max(), first, last);
+  long first = 0, last = 0, stride = 1;
+  select_frames(input, range, first, last, stride);
+  if (stride != 1) throw UsageError("--frames of export takes A:B, no stride; got " + range);
   refuse_overwriting(input, output);
   if (!contacts.empty()) refuse_overwriting(input, contacts);
   if (!contacts.empty() && contacts == output)

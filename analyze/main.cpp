@@ -6,6 +6,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "error.hpp"
+#include "version.hpp"
 
 namespace {
 
@@ -33,7 +34,7 @@ void usage(std::ostream& out) {
   out << "usage: gs-analyze COMMAND [options]   (gs-analyze COMMAND --help for details)\n\n"
          "commands:\n";
   for (const auto& c : commands) out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
-  out << "\nA RUN is an archive (*.h5) or a stream file; '-' reads a stream from stdin.\n";
+  out << "\n  --version   print the version\n\nA RUN is an archive (*.h5) or a stream file; '-' reads a stream from stdin.\n";
 }
 
 }  // namespace
@@ -46,6 +47,10 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     usage(std::cout);
+    return gs::exit_ok;
+  }
+  if (name == "--version") {
+    std::cout << "gs-analyze (granshear) " << gs::granshear_version << "\n";
     return gs::exit_ok;
   }
   for (const auto& c : commands)

@@ -50,6 +50,7 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   po::options_description run("run control");
   run.add_options()
     ("help,h", "show this help and exit")
+    ("version", "print the version and exit")
     ("output,o", po::value(&r.output)->required(), "trajectory: *.h5 archive, other names a stream, '-' a stream on stdout")
     ("config", po::value(&config), "read parameters from an INI file (keys as the long options)")
     ("threads", po::value(&threads)->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS or all cores)")
@@ -65,6 +66,10 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   po::variables_map vm;
   // No positional arguments: a stray word is a mistake to report, not to ignore.
   po::store(po::command_line_parser(argc, argv).options(all).positional({}).run(), vm);
+  if (vm.count("version")) {
+    std::cout << "gs-sim (granshear) " << granshear_version << "\n";
+    return std::nullopt;
+  }
   if (vm.count("help")) {
     std::cout << "usage: gs-sim [options] -o OUTPUT\n\n"
                  "Simulates plane shear of polydisperse cohesive disks in a Lees-Edwards cell at\n"

@@ -70,6 +70,20 @@ check cat-stride 0 "$analyze" cat piped.h5 --frames 0:3:2 -o strided.gs
 check info-strided 0 "$analyze" info strided.gs
 expect cat-every-second-frame grep -q '^frames  *2$' out.txt
 check cat-zero-stride 2 "$analyze" cat piped.h5 --frames 0:3:0
+# A frame range that selects nothing is an error, before any output.
+check cat-empty-range 2 "$analyze" cat piped.h5 --frames 2:1 -o none.gs
+check cat-range-past-end 2 "$analyze" cat piped.h5 --frames 5: -o none.gs
+check cat-negative-past-end 0 "$analyze" cat piped.h5 --frames -9: -o all3.gs
+check export-empty-range 2 "$analyze" export piped.h5 --frames 3:3 -o none.dump
+check cat-stdin-empty-range 2 "$analyze" cat - --frames 2:1 -o none.gs
+expect empty-range-no-output test ! -e none.gs -a ! -e none.dump
+check info-negative-past-end 0 "$analyze" info all3.gs
+expect cat-negative-past-end-keeps-all grep -q '^frames  *3$' out.txt
+# Versions.
+check sim-version 0 "$sim" --version
+expect sim-version-text grep -q '^gs-sim (granshear) [0-9]' out.txt
+check analyze-version 0 "$analyze" --version
+expect analyze-version-text grep -q '^gs-analyze (granshear) [0-9]' out.txt
 check export-lammps 0 "$analyze" export piped.h5 -o dump.lammps --contacts dump.local
 expect export-header grep -q 'ITEM: BOX BOUNDS xy xz yz pp pp pp' dump.lammps
 expect export-local grep -q 'ITEM: ENTRIES index id1 id2 fn ft overlap' dump.local
