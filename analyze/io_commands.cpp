@@ -25,15 +25,25 @@ int info(int argc, char** argv) {
   po::options_description options("options");
   std::string input;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
-      "json", "print JSON instead of a table");
+      "json", "print JSON instead of a table")(
+      "config", "print the run's parameters as an INI file that gs-sim --config replays");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
-  if (!parse(argc, argv, "gs-analyze info RUN [--json]\n\nSummarises a trajectory: frames, grains, "
+  if (!parse(argc, argv, "gs-analyze info RUN [--json | --config]\n\nSummarises a trajectory: frames, grains, "
                          "time and strain range, parameters, contacts per frame.",
              options, positional, vm))
     return exit_ok;
   auto reader = open_reader(input);
+  if (vm.count("config")) {
+    if (vm.count("json")) throw UsageError("--config and --json exclude each other");
+    if (reader->parameters().empty()) throw InputError(reader->source() + ": no parameters to replay");
+    // The keys as /parameters stores them; gs-sim --config skips those that describe the run
+    // (version, command line, start, threads, derived times).
+    std::cout << "# parameters of " << reader->source() << " (gs-sim --config FILE -o OUTPUT)\n";
+    for (const auto& [key, value] : reader->parameters()) std::cout << key << " = " << value << "\n";
+    return exit_ok;
+  }
   long frames = 0, samples = 0;
   std::size_t grains = 0, min_contacts = 0, max_contacts = 0, total_contacts = 0;
   double t0 = NAN, t1 = NAN, g0 = NAN, g1 = NAN, h0 = NAN, h1 = NAN, length = NAN;

@@ -8,6 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <sstream>
+#include <set>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -38,6 +41,31 @@ po::options_description parameter_options(std::map<std::string, std::string>& gi
   return o;
 }
 
+/// An INI file as the option parser reads it: keys may be written as the long options
+/// (inertial-number) or as an archive's /parameters stores them (inertial_number), so that a
+/// run's own parameters replay (`gs-analyze info RUN --config`). The keys /parameters holds to
+/// describe a run rather than set it are skipped.
+std::string normalised_config(std::istream& in) {
+  static const std::set<std::string> described = {"version", "command_line", "init", "threads",
+                                                  "collision_time", "time_step_absolute", "author"};
+  std::string out, line;
+  while (std::getline(in, line)) {
+    const auto equals = line.find('=');
+    const auto start = line.find_first_not_of(" \t");
+    if (equals == std::string::npos || start == std::string::npos || line[start] == '#' || line[start] == ';' ||
+        line[start] == '[') {
+      out += line + "\n";
+      continue;
+    }
+    std::string key = line.substr(start, equals - start);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (described.count(key)) continue;
+    std::replace(key.begin(), key.end(), '_', '-');
+    out += key + " =" + line.substr(equals + 1) + "\n";
+  }
+  return out;
+}
+
 std::string join_command_line(int argc, char** argv) {
   std::string s;
   for (int k = 0; k < argc; ++k) s += (k ? " " : "") + std::string(argv[k]);
@@ -52,7 +80,7 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
     ("help,h", "show this help and exit")
     ("version", "print the version and exit")
     ("output,o", po::value(&r.output)->required(), "trajectory: *.h5 archive, other names a stream, '-' a stream on stdout")
-    ("config", po::value(&config), "read parameters from an INI file (keys as the long options)")
+    ("config", po::value(&config), "read parameters from an INI file (keys as the long options, or as an archive's /parameters stores them: gs-analyze info RUN --config)")
     ("threads", po::value(&threads)->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS or all cores)")
     ("init", po::value(&r.init), "start from FILE[:FRAME] of a trajectory (default: its last frame)")
     ("resume", "continue a killed run from the checkpoint beside --output")
@@ -85,7 +113,8 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
       throw InputError("cannot read --config file " + path + ": " +
                        (std::filesystem::is_directory(path) ? "a directory" : std::strerror(errno)));
     try {
-      po::store(po::parse_config_file(file, parameters), vm);
+      std::istringstream normalised(normalised_config(file));
+      po::store(po::parse_config_file(normalised, parameters), vm);
     } catch (const po::error& e) {
       throw UsageError("--config " + path + ": " + e.what());
     }

@@ -188,6 +188,17 @@ check config-file 0 "$sim" --config run.ini -q -o config.h5
 "$analyze" info config.h5 --json >config.json
 expect config-grains grep -q '"grains": 150' config.json
 expect config-inertial grep -q '"inertial_number": "0.2"' config.json
+# A run's own parameters replay: info --config prints them as /parameters stores them
+# (underscore keys, provenance included), and gs-sim --config takes that file as it is.
+check info-config 0 "$analyze" info config.h5 --config
+cp out.txt replay.ini
+expect info-config-underscore-keys grep -q '^inertial_number = 0.2$' replay.ini
+check config-replay 0 "$sim" --config replay.ini -q -o replayed.h5
+check info-replayed 0 "$analyze" info replayed.h5 --config
+expect config-replay-same-parameters cmp -s <(grep -v -e '^#' -e '^command_line' replay.ini) <(grep -v -e '^#' -e '^command_line' out.txt)
+printf 'frobnicate_level = 3\n' >bad.ini
+check config-unknown-key 2 "$sim" --config bad.ini -q -o never.gs
+check info-config-json 2 "$analyze" info config.h5 --config --json
 check init-frame 0 "$sim" --init dense.h5:3 --cohesion-number 2 --strain 0.05 -q -o init.h5
 "$analyze" info init.h5 --json >init.json
 expect init-records-source grep -q '"init": "dense.h5:3"' init.json
