@@ -8,14 +8,9 @@
 # dense frame. Runs of 1e6 grains take about 20 minutes to prepare and 1-2 minutes each.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
-build=${1:-$root/build}
-work=${2:-$root/build/bench}
-shift $(( $# > 2 ? 2 : $# )) || true
-sizes=("$@")
-[ ${#sizes[@]} -gt 0 ] || sizes=(10000 100000 1000000)
-steps=${STEPS:-3000}
-mkdir -p "$work"
 . "$root/tests/bench/scene.sh"
+bench_arguments "10000 100000 1000000" "$@"
+steps=${STEPS:-3000}
 sim=$build/gs-sim
 analyze=$build/gs-analyze
 peak() { awk '/Maximum resident set size/ {print $6}' "$1"; }  # kB

@@ -17,14 +17,9 @@
 # throughput over one alone is what the two cores give to independent work.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
-build=${1:-$root/build}
-work=${2:-$root/build/bench}
-shift $(( $# > 2 ? 2 : $# )) || true
-sizes=("$@")
-[ ${#sizes[@]} -gt 0 ] || sizes=(1000 4000 16000 64000)
-repeat=${REPEAT:-2}
-mkdir -p "$work"
 . "$root/tests/bench/scene.sh"
+bench_arguments "1000 4000 16000 64000" "$@"
+repeat=${REPEAT:-2}
 sim=$build/gs-sim
 have_lammps=0
 command -v lmp >/dev/null && have_lammps=1
