@@ -259,7 +259,7 @@ int correlate(int argc, char** argv) {
   po::variables_map vm;
   if (!parse(argc, argv, "gs-analyze correlate RUN [--spacing S] [--method fft|direct|grains]\n\n"
                          "Autocorrelation F(R) of the local solid fraction field, frame-averaged "
-                         "and radially averaged, and the correlation length L_c of an exponential fit.",
+                         "and radially averaged, and the correlation length L_c of a fit A exp(-R/L_c) (amplitude A free: F is not a pure exponential below a grain).",
              options, positional, vm))
     return exit_ok;
   if (method != "fft" && method != "direct" && method != "grains")

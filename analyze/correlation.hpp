@@ -41,7 +41,10 @@ class SolidFractionCorrelation {
   std::vector<double> values() const;
   /// Mean |F_x(R) − F_y(R)| over R ≤ 3 between lags within 22.5° of the x and y axes.
   double anisotropy() const;
-  /// F(R) ≈ exp(−R / L_c) over [fit_min, R where F < floor].
+  /// F(R) ≈ A exp(−R / L_c) over [fit_min, R where F < floor], the amplitude A free: F is
+  /// not a pure exponential below a grain (F(0) = 1 is the field's own variance, and the cells'
+  /// structure bends it there), so a fit held to A = 1 would let those first points set L_c.
+  /// On 200 frames of 16000 grains at I = 0.1, η = 0: A = 1.13, L_c = 0.61 d.
   ExponentialFit fit(double fit_min, double floor = 0.05) const;
 
  private:
