@@ -47,6 +47,7 @@ add_library(gs_lib STATIC
   lib/stream.cpp
   lib/h5.cpp
   lib/archive.cpp
+  lib/archive_reader.cpp
   lib/trajectory.cpp
   lib/cli.cpp
 )

@@ -55,7 +55,9 @@ class ArchiveWriter final : public TrajectoryWriter {
     h5::Handle dataset;
     std::vector<hsize_t> inner;  ///< dimensions after the leading (growing) one
     hsize_t rows = 0;
+    schema::Type type = schema::Type::float64;
     std::size_t row_bytes = 0;
+    bool buffered = false;
     /// Rows of a series of scalars (a clock, the box, an observable) not yet written: they
     /// are written a chunk at a time, not one call of HDF5 per row.
     std::vector<unsigned char> pending;
@@ -98,6 +100,8 @@ class ArchiveReader final : public TrajectoryReader {
   struct OpenSet {
     h5::Handle dataset;
     schema::Type type = schema::Type::float64;
+    std::size_t rank = 0;
+    std::size_t row_values = 1;  ///< numbers in a row (the dimensions after the first)
     hsize_t chunk_rows = 0;   ///< 0: not chunked
     hsize_t chunk_bytes = 0;  ///< raw bytes of a chunk
   };

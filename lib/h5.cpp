@@ -77,6 +77,21 @@ bool exists(hid_t loc, const std::string& path) {
   }
 }
 
+RowSelection select_rows(hid_t dataset, hsize_t start, hsize_t count, const std::string& what) {
+  RowSelection rows;
+  rows.file_space = Handle(H5Dget_space(dataset), H5Sclose, what + ": cannot get dataspace");
+  const int rank = H5Sget_simple_extent_ndims(rows.file_space.get());
+  if (rank <= 0) throw InputError(what + ": not a series");
+  std::vector<hsize_t> offset(static_cast<std::size_t>(rank), 0), extent(offset.size());
+  H5Sget_simple_extent_dims(rows.file_space.get(), extent.data(), nullptr);
+  offset[0] = start;
+  extent[0] = count;
+  check(H5Sselect_hyperslab(rows.file_space.get(), H5S_SELECT_SET, offset.data(), nullptr, extent.data(), nullptr),
+        what + ": bad selection");
+  rows.memory_space = Handle(H5Screate_simple(rank, extent.data(), nullptr), H5Sclose, what + ": cannot create memory space");
+  return rows;
+}
+
 std::vector<hsize_t> shape(hid_t dataset) {
   Handle space(H5Dget_space(dataset), H5Sclose, "cannot get dataspace");
   const int rank = H5Sget_simple_extent_ndims(space.get());

@@ -53,6 +53,13 @@ bool exists(hid_t loc, const std::string& path);
 /// Shape of a dataset.
 std::vector<hsize_t> shape(hid_t dataset);
 
+/// Rows [start, start + count) of a dataset, the other dimensions whole: the selection in the
+/// file and the memory space that receives or gives them.
+struct RowSelection {
+  Handle file_space, memory_space;
+};
+RowSelection select_rows(hid_t dataset, hsize_t start, hsize_t count, const std::string& what);
+
 void write_string_attribute(hid_t loc, const std::string& name, const std::string& value);
 void write_string_array_attribute(hid_t loc, const std::string& name,
                                   const std::vector<std::string>& values);
