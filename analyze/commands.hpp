@@ -7,6 +7,7 @@ int info(int argc, char** argv);
 int pack(int argc, char** argv);
 int cat(int argc, char** argv);
 int export_frames(int argc, char** argv);
+int import_run(int argc, char** argv);
 int rheology(int argc, char** argv);
 int laws(int argc, char** argv);
 int tessellate(int argc, char** argv);

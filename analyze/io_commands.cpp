@@ -222,12 +222,69 @@ Vec2 in_parallelogram(const Box& box, Vec2 r) {
   return box.from_fractional(s);
 }
 
+/// LAMMPS's triclinic bounds: xlo_bound = xlo + min(0, xy), xhi_bound = xhi + max(0, xy)
+/// (docs/trajectory-format.md, "Exports").
 void lammps_box(std::ostream& out, const Box& box) {
   const double xy = box.offset();
   out << "ITEM: BOX BOUNDS xy xz yz pp pp pp\n"
       << std::min(0.0, xy) << " " << box.length() + std::max(0.0, xy) << " " << xy << "\n"
       << 0.0 << " " << box.height() << " 0\n"
       << "-0.5 0.5 0\n";
+}
+
+void lammps_header(std::ostream& out, const Frame& frame, const char* count, std::size_t n) {
+  out << "ITEM: TIME\n" << frame.time << "\nITEM: TIMESTEP\n" << frame.step << "\nITEM: NUMBER OF "
+      << count << "\n" << n << "\n";
+  lammps_box(out, frame.box);
+}
+
+/// One frame as a LAMMPS dump custom snapshot: ids from 1 (LAMMPS refuses id 0), the local
+/// solid fraction when the frame was tessellated.
+void write_lammps(std::ostream& out, const Frame& frame) {
+  const bool nu = !frame.local_solid_fraction.empty();
+  lammps_header(out, frame, "ATOMS", frame.size());
+  out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz" << (nu ? " local_solid_fraction\n" : "\n");
+  for (std::size_t k = 0; k < frame.size(); ++k) {
+    const Vec2 r = in_parallelogram(frame.box, frame.position[k]);
+    out << frame.id[k] + 1 << " 1 " << r.x << " " << r.y << " 0 " << frame.velocity[k].x << " "
+        << frame.velocity[k].y << " 0 " << frame.radius[k] << " " << frame.mass[k] << " "
+        << frame.angular_velocity[k];
+    if (nu) out << " " << frame.local_solid_fraction[k];
+    out << "\n";
+  }
+}
+
+/// The contacts as a LAMMPS dump local snapshot, grain ids as in write_lammps.
+void write_lammps_contacts(std::ostream& out, const Frame& frame) {
+  const ContactList& c = frame.contacts;
+  lammps_header(out, frame, "ENTRIES", c.size());
+  out << "ITEM: ENTRIES index id1 id2 fn ft overlap\n";
+  for (std::size_t k = 0; k < c.size(); ++k)
+    out << k + 1 << " " << frame.id[c.i[k]] + 1 << " " << frame.id[c.j[k]] + 1 << " "
+        << c.normal_force[k] << " " << c.tangential_force[k] << " " << c.overlap[k] << "\n";
+}
+
+/// One frame as extended XYZ in ASE's names: species X (ASE's dummy element: a grain is no
+/// element), masses and momenta (get_velocities() divides the one by the other), radius, the
+/// local solid fraction when tessellated; the cell's third vector is a unit z, not periodic.
+void write_xyz(std::ostream& out, const Frame& frame) {
+  const bool nu = !frame.local_solid_fraction.empty();
+  const Box& box = frame.box;
+  out << frame.size() << "\n"
+      << "Lattice=\"" << box.length() << " 0 0 " << box.offset() << " " << box.height()
+      << " 0 0 0 1\" Origin=\"0 0 -0.5\" "
+      << "Properties=species:S:1:pos:R:3:masses:R:1:momenta:R:3:radius:R:1:omega:R:1:id:I:1"
+      << (nu ? ":local_solid_fraction:R:1" : "") << " Time=" << frame.time << " Step=" << frame.step
+      << " Strain=" << frame.strain << " pbc=\"T T F\"\n";
+  for (std::size_t k = 0; k < frame.size(); ++k) {
+    const Vec2 r = in_parallelogram(box, frame.position[k]);
+    const double m = frame.mass[k];
+    out << "X " << r.x << " " << r.y << " 0 " << m << " " << m * frame.velocity[k].x << " "
+        << m * frame.velocity[k].y << " 0 " << frame.radius[k] << " " << frame.angular_velocity[k]
+        << " " << frame.id[k];
+    if (nu) out << " " << frame.local_solid_fraction[k];
+    out << "\n";
+  }
 }
 
 }  // namespace
@@ -237,14 +294,16 @@ int export_frames(int argc, char** argv) {
   std::string input, output = "-", contacts, format = "lammps", range;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "output,o", po::value(&output), "file to write (default '-' = stdout)")(
-      "format", po::value(&format), "lammps (dump + dump local) or xyz (extended XYZ)")(
+      "format", po::value(&format), "lammps (dump custom) or xyz (extended XYZ, ASE's names)")(
       "contacts", po::value(&contacts), "also write contacts as a LAMMPS dump local to this file")(
       "frames", po::value(&range), "frame range A:B (half-open; negative counts from the end)");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
   if (!parse(argc, argv, "gs-analyze export RUN [--format lammps|xyz] [-o OUT] [--contacts FILE]\n\n"
-                         "Exports frames for visualisation (OVITO reads both formats).",
+                         "Exports frames for LAMMPS (read_dump), OVITO, MDAnalysis and ASE: grain ids\n"
+                         "from 1 in the LAMMPS dump, ITEM: TIME, radius, mass and the local solid\n"
+                         "fraction of a tessellated run (docs/trajectory-format.md, \"Exports\").",
              options, positional, vm))
     return exit_ok;
   if (format != "lammps" && format != "xyz")
@@ -269,8 +328,8 @@ int export_frames(int argc, char** argv) {
     if (!contact_file) throw InputError("cannot open " + contacts + " for writing");
   }
   std::ostream& out = output == "-" ? std::cout : file;
-  out << std::setprecision(10);
-  contact_file << std::setprecision(10);
+  out << std::setprecision(17);
+  contact_file << std::setprecision(17);
   long index = 0;
   while (auto record = reader->next()) {
     const auto* frame = std::get_if<Frame>(&*record);
@@ -280,42 +339,12 @@ int export_frames(int argc, char** argv) {
       continue;
     }
     ++index;
-    const Box& box = frame->box;
     if (format == "xyz") {
-      out << frame->size() << "\n"
-          << "Lattice=\"" << box.length() << " 0 0 " << box.offset() << " " << box.height()
-          << " 0 0 0 1\" Origin=\"0 0 -0.5\" "
-          << "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:omega:R:1:id:I:1 "
-          << "Time=" << frame->time << " Step=" << frame->step << " Strain=" << frame->strain
-          << " pbc=\"T T F\"\n";
-      for (std::size_t k = 0; k < frame->size(); ++k) {
-        const Vec2 r = in_parallelogram(box, frame->position[k]);
-        out << "D " << r.x << " " << r.y << " 0 " << frame->velocity[k].x << " "
-            << frame->velocity[k].y << " 0 " << frame->radius[k] << " "
-            << frame->angular_velocity[k] << " " << frame->id[k] << "\n";
-      }
+      write_xyz(out, *frame);
       continue;
     }
-    out << "ITEM: TIMESTEP\n" << frame->step << "\nITEM: NUMBER OF ATOMS\n" << frame->size() << "\n";
-    lammps_box(out, box);
-    out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz\n";
-    for (std::size_t k = 0; k < frame->size(); ++k) {
-      const Vec2 r = in_parallelogram(box, frame->position[k]);
-      out << frame->id[k] << " 1 " << r.x << " " << r.y << " 0 " << frame->velocity[k].x << " "
-          << frame->velocity[k].y << " 0 " << frame->radius[k] << " " << frame->mass[k] << " "
-          << frame->angular_velocity[k] << "\n";
-    }
-    if (!contacts.empty()) {
-      const ContactList& c = frame->contacts;
-      contact_file << "ITEM: TIMESTEP\n" << frame->step << "\nITEM: NUMBER OF ENTRIES\n"
-                   << c.size() << "\n";
-      lammps_box(contact_file, box);
-      contact_file << "ITEM: ENTRIES index id1 id2 fn ft overlap\n";
-      for (std::size_t k = 0; k < c.size(); ++k)
-        contact_file << k + 1 << " " << frame->id[c.i[k]] << " " << frame->id[c.j[k]] << " "
-                     << c.normal_force[k] << " " << c.tangential_force[k] << " " << c.overlap[k]
-                     << "\n";
-    }
+    write_lammps(out, *frame);
+    if (!contacts.empty()) write_lammps_contacts(contact_file, *frame);
   }
   out.flush();
   if (!out) throw InputError("cannot write " + output + ": " + std::strerror(errno));

@@ -21,6 +21,7 @@ constexpr Command commands[] = {
     {"pack", gs::analyze::pack, "pack a stream into an HDF5/H5MD archive"},
     {"cat", gs::analyze::cat, "write frames of an archive or stream as a stream"},
     {"export", gs::analyze::export_frames, "export frames as a LAMMPS dump or extended XYZ"},
+    {"import", gs::analyze::import_run, "import a LAMMPS dump (and its contacts) as a run"},
     {"rheology", gs::analyze::rheology, "steady-state averages of nu, sigma, mu*, z with error bars"},
     {"laws", gs::analyze::laws, "fit the dilatancy and friction laws per eta across runs"},
     {"tessellate", gs::analyze::tessellate, "radical tessellation: cell areas and local nu_i"},

@@ -1,5 +1,8 @@
 add_library(gs_analysis STATIC
   analyze/io_commands.cpp
+  analyze/import_command.cpp
+  analyze/lammps_dump.cpp
+  analyze/frame_observables.cpp
   analyze/tessellation.cpp
   analyze/tessellation_exact.cpp
   analyze/statistics.cpp

@@ -83,3 +83,6 @@ set_tests_properties(integration.campaign PROPERTIES LABELS integration TIMEOUT 
 add_test(NAME integration.accuracy_charts
          COMMAND bash -c "out=$(mktemp -d) && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/granshear accuracy ${PROJECT_SOURCE_DIR}/data/accuracy $out > $out/tables.md && for c in timestep size stiffness pressure correlation persistence; do test -s $out/accuracy_$c.png && test -s $out/accuracy_$c.pdf || exit 1; done && grep -q '| 16000 |' $out/tables.md && rm -rf $out")
 set_tests_properties(integration.accuracy_charts PROPERTIES LABELS integration TIMEOUT 120)
+
+set(GS_TEST_LIBS gs_analysis gs_engine)
+gs_test(test_import unit test_import.cpp)

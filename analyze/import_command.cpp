@@ -1,0 +1,446 @@
+// gs-analyze import: a LAMMPS text dump (and optionally a dump local of its contacts) into a
+// trajectory in reduced units, so that every analysis runs on another engine's run.
+// The map from LAMMPS's columns to ours: docs/trajectory-format.md, "Importing a LAMMPS run".
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <numeric>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "error.hpp"
+#include "frame_observables.hpp"
+#include "lammps_dump.hpp"
+#include "options.hpp"
+#include "trajectory.hpp"
+#include "version.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+/// The dump's unit of length, mass and time per reduced unit (docs/notation.md): d, m and
+/// √(m/P) (in 2D a pressure is a force per length).
+struct Units {
+  double length = NAN, mass = NAN, time = NAN;
+};
+
+/// Where the per-atom quantities are in an atom dump's columns (-1: absent).
+struct AtomColumns {
+  int id = -1, x = -1, y = -1, z = -1, vx = -1, vy = -1, size = -1, mass = -1, omega = -1, nu = -1;
+  bool scaled = false;    ///< xs ys: fractions of the cell's vectors
+  bool diameter = false;  ///< `size` is a diameter, not a radius
+
+  explicit AtomColumns(const DumpSnapshot& s, const std::string& where) {
+    auto first_of = [&](std::initializer_list<const char*> names) {
+      for (const char* n : names)
+        if (int c = s.column(n); c >= 0) return c;
+      return -1;
+    };
+    auto required = [&](std::initializer_list<const char*> names, const char* what) {
+      const int c = first_of(names);
+      if (c < 0) {
+        std::string list;
+        for (const char* n : names) list += (list.empty() ? "" : " or ") + std::string(n);
+        throw InputError(where + ": no " + what + " column (" + list + ")");
+      }
+      return c;
+    };
+    id = required({"id"}, "atom id");
+    x = first_of({"x", "xu"});
+    y = first_of({"y", "yu"});
+    if (x < 0 || y < 0) {
+      x = required({"xs", "xsu"}, "x position");
+      y = required({"ys", "ysu"}, "y position");
+      scaled = true;
+    }
+    z = first_of({"z", "zu", "zs", "zsu"});
+    vx = required({"vx"}, "velocity");
+    vy = required({"vy"}, "velocity");
+    size = first_of({"radius"});
+    if (size < 0) {
+      size = required({"radius", "diameter"}, "grain size");
+      diameter = true;
+    }
+    mass = first_of({"mass"});
+    omega = first_of({"omegaz"});
+    nu = first_of({"local_solid_fraction"});
+  }
+};
+
+/// A role of the contact dump (id1, id2, and the force: fn ft in our convention or fx fy, the
+/// force on atom id1 from id2, each a sum of columns) and the columns that hold it.
+struct ContactColumns {
+  int id1 = -1, id2 = -1, fn = -1, ft = -1, overlap = -1;
+  std::vector<int> fx, fy;
+
+  ContactColumns(const DumpSnapshot& s, const std::string& spec, const std::string& where) {
+    std::unordered_map<std::string, std::string> chosen;
+    std::stringstream items(spec);
+    for (std::string item; std::getline(items, item, ',');) {
+      const auto equals = item.find('=');
+      const std::string role = item.substr(0, equals);
+      if (equals == std::string::npos || equals + 1 == item.size())
+        throw UsageError("--contact-columns: '" + item + "' is not ROLE=COLUMN[+COLUMN...]");
+      if (role != "id1" && role != "id2" && role != "fn" && role != "ft" && role != "fx" && role != "fy" &&
+          role != "overlap")
+        throw UsageError("--contact-columns: unknown role '" + role + "' (id1 id2 fn ft fx fy overlap)");
+      chosen[role] = item.substr(equals + 1);
+    }
+    auto columns_of = [&](const std::string& role, std::initializer_list<const char*> defaults) {
+      std::vector<int> out;
+      if (auto it = chosen.find(role); it != chosen.end()) {
+        std::stringstream terms(it->second);
+        for (std::string name; std::getline(terms, name, '+');) {
+          const int c = s.column(name);
+          if (c < 0) throw InputError(where + ": no column '" + name + "' (--contact-columns " + role + ")");
+          out.push_back(c);
+        }
+        return out;
+      }
+      for (const char* n : defaults)
+        if (int c = s.column(n); c >= 0) return std::vector<int>{c};
+      return out;
+    };
+    auto single = [&](const std::string& role, std::initializer_list<const char*> defaults) {
+      const auto c = columns_of(role, defaults);
+      if (c.size() > 1) throw UsageError("--contact-columns: " + role + " takes one column, not a sum");
+      return c.empty() ? -1 : c[0];
+    };
+    id1 = single("id1", {"id1", "patom1"});
+    id2 = single("id2", {"id2", "patom2"});
+    if (id1 < 0 || id2 < 0)
+      throw InputError(where + ": no pair ids (columns id1 id2 or patom1 patom2; or --contact-columns id1=...,id2=...)");
+    fn = single("fn", {"fn"});
+    ft = single("ft", {"ft"});
+    fx = columns_of("fx", {"fx"});
+    fy = columns_of("fy", {"fy"});
+    overlap = single("overlap", {"overlap"});
+    const bool polar = fn >= 0 && ft >= 0, cartesian = !fx.empty() && !fy.empty();
+    if (!polar && !cartesian)
+      throw InputError(where + ": no contact force (columns fn ft, or fx fy: the force on id1 from id2; "
+                               "or --contact-columns fx=...,fy=...)");
+    if (polar && cartesian) fx.clear(), fy.clear();  // our own convention first
+  }
+};
+
+double sum_of(const DumpSnapshot& s, std::size_t row, const std::vector<int>& columns) {
+  double v = 0.0;
+  for (int c : columns) v += s.at(row, c);
+  return v;
+}
+
+struct ImportOptions {
+  std::string input, contacts, output, contact_columns;
+  double pressure = NAN, shear_rate = NAN, cohesion_number = 0.0, density = NAN, timestep = NAN,
+         diameter = NAN, mass = NAN;
+};
+
+/// Builds frames from the snapshots of one dump (and its contact dump) in the order they come.
+class Importer {
+ public:
+  Importer(const ImportOptions& o, LammpsDumpReader& atoms) : m_o(o), m_atoms(atoms) {}
+
+  /// Fixes the units and the column map from the first snapshot.
+  void start(const DumpSnapshot& s) {
+    const std::string where = m_atoms.where(s);
+    m_columns.emplace(s, where);
+    if (s.rows == 0) throw InputError(where + ": no atoms");
+    const AtomColumns& c = *m_columns;
+    double size = 0.0, mass = 0.0;
+    for (std::size_t r = 0; r < s.rows; ++r) {
+      const double radius = c.diameter ? 0.5 * s.at(r, c.size) : s.at(r, c.size);
+      if (!(radius > 0) || !std::isfinite(radius))
+        throw InputError(where + ": atom id " + show(s.at(r, c.id)) + ": radius " + show(radius) + " is not > 0");
+      size += 2 * radius;
+      mass += grain_mass(s, r, radius, where);
+    }
+    m_units.length = std::isfinite(m_o.diameter) ? m_o.diameter : size / static_cast<double>(s.rows);
+    m_units.mass = std::isfinite(m_o.mass) ? m_o.mass : mass / static_cast<double>(s.rows);
+    m_units.time = std::sqrt(m_units.mass / m_o.pressure);
+    m_length = s.xhi - s.xlo;
+  }
+
+  const Units& units() const { return m_units; }
+  /// γ̇ in reduced units: the inertial number I = γ̇ √(m/P).
+  double reduced_shear_rate() const { return m_o.shear_rate * m_units.time; }
+
+  Frame frame(const DumpSnapshot& s) {
+    const std::string where = m_atoms.where(s);
+    const AtomColumns& c = *m_columns;
+    const double l = m_units.length;
+    if (std::abs((s.xhi - s.xlo) - m_length) > 1e-9 * m_length)
+      throw InputError(where + ": the cell length changed from " + show(m_length) + " to " + show(s.xhi - s.xlo) +
+                       " (a Lees-Edwards cell keeps L; only H follows the pressure)");
+    Frame f;
+    f.step = s.step;
+    if (std::isfinite(s.time))
+      f.time = s.time / m_units.time;
+    else if (std::isfinite(m_o.timestep))
+      f.time = static_cast<double>(s.step) * m_o.timestep / m_units.time;
+    else
+      throw InputError(where + ": no ITEM: TIME (dump_modify time yes); give --timestep");
+    const double height = s.yhi - s.ylo;
+    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt: LAMMPS flips it by ±L when it passes L/2, so a
+    // change between snapshots is taken as the nearest of its lattice-equivalents.
+    if (m_snapshots == 0) {
+      m_strain = s.xy / height;
+    } else {
+      double change = s.xy - m_tilt;
+      change -= m_length * std::round(change / m_length);
+      m_strain += change / (0.5 * (height + m_height));
+    }
+    m_tilt = s.xy;
+    m_height = height;
+    f.strain = m_strain;
+    f.box = Box(m_length / l, height / l, s.xy / l);
+    const double rate = reduced_shear_rate(), velocity = l / m_units.time;
+
+    std::vector<std::size_t> order(s.rows);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.at(a, c.id) < s.at(b, c.id); });
+    f.position.resize(s.rows);
+    f.velocity.resize(s.rows);
+    f.angular_velocity.resize(s.rows);
+    f.radius.resize(s.rows);
+    f.mass.resize(s.rows);
+    f.id.resize(s.rows);
+    if (c.nu >= 0) f.local_solid_fraction.resize(s.rows);
+    for (std::size_t k = 0; k < s.rows; ++k) {
+      const std::size_t r = order[k];
+      const double id = s.at(r, c.id);
+      if (!(id >= 1) || id != std::floor(id) || id > 9.0e15)
+        throw InputError(where + ": atom id " + show(id) + " is not a positive integer");
+      if (k > 0 && f.id[k - 1] == static_cast<std::int64_t>(id) - 1)
+        throw InputError(where + ": atom id " + show(id) + " appears twice");
+      f.id[k] = static_cast<std::int64_t>(id) - 1;  // ours count from 0 (export adds the 1 back)
+      const std::string atom = where + ": atom id " + show(id);
+      Vec2 p = c.scaled ? Vec2{s.at(r, c.x) * (s.xhi - s.xlo) + s.at(r, c.y) * s.xy, s.at(r, c.y) * height}
+                        : Vec2{s.at(r, c.x) - s.xlo, s.at(r, c.y) - s.ylo};
+      p = p * (1.0 / l);
+      if (!is_finite(p)) throw InputError(atom + ": position is not finite");
+      Vec2 v{s.at(r, c.vx) / velocity, s.at(r, c.vy) / velocity};
+      v.x -= f.box.wrap(p).y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
+      f.position[k] = p;
+      f.velocity[k] = v;
+      f.angular_velocity[k] = c.omega >= 0 ? s.at(r, c.omega) * m_units.time : 0.0;
+      const double radius = c.diameter ? 0.5 * s.at(r, c.size) : s.at(r, c.size);
+      f.radius[k] = radius / l;
+      f.mass[k] = grain_mass(s, r, radius, atom) / m_units.mass;
+      if (c.nu >= 0) f.local_solid_fraction[k] = s.at(r, c.nu);
+      if (c.z >= 0 && std::abs(s.at(r, c.z) - s.at(order[0], c.z)) > 1e-6 * l)
+        throw InputError(atom + ": z = " + show(s.at(r, c.z)) + " where the first atom has " +
+                         show(s.at(order[0], c.z)) + ": not a 2D dump");
+    }
+    if (m_snapshots == 0) {
+      m_ids = f.id;
+      m_radius = f.radius;
+    } else {
+      if (f.size() != m_ids.size())
+        throw InputError(where + ": " + std::to_string(f.size()) + " atoms where the first snapshot has " +
+                         std::to_string(m_ids.size()));
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        if (f.id[k] != m_ids[k])
+          throw InputError(where + ": atom id " + std::to_string(f.id[k] + 1) +
+                           " is not among the first snapshot's (atoms must stay the same)");
+        if (std::abs(f.radius[k] - m_radius[k]) > 1e-12 * m_radius[k])
+          throw InputError(where + ": atom id " + std::to_string(f.id[k] + 1) + ": radius changed from " +
+                           show(m_radius[k] * l) + " to " + show(f.radius[k] * l));
+      }
+    }
+    ++m_snapshots;
+    return f;
+  }
+
+  /// Adds the contacts of the contact dump's snapshot to the frame of the same step.
+  void add_contacts(Frame& f, const DumpSnapshot& s, const std::string& where) {
+    if (!m_contact_columns) m_contact_columns.emplace(s, m_o.contact_columns, where);
+    const ContactColumns& c = *m_contact_columns;
+    if (s.step != f.step)
+      throw InputError(where + ": step " + std::to_string(s.step) + " where the atom dump's snapshot has step " +
+                       std::to_string(f.step) + " (the two dumps must share their steps)");
+    std::unordered_map<std::int64_t, std::uint32_t> index;
+    index.reserve(f.size());
+    for (std::size_t k = 0; k < f.size(); ++k) index[f.id[k] + 1] = static_cast<std::uint32_t>(k);
+    auto find = [&](std::size_t row, int column) {
+      const double id = s.at(row, column);
+      const auto it = index.find(static_cast<std::int64_t>(id));
+      if (id != std::floor(id) || it == index.end())
+        throw InputError(where + ": entry " + std::to_string(row) + ": atom id " + show(id) +
+                         " is not in the atom dump");
+      return it->second;
+    };
+    const double force = m_o.pressure * m_units.length;  // P d
+    struct Row { std::uint32_t i, j; double fn, ft, h; };
+    std::vector<Row> rows;
+    for (std::size_t r = 0; r < s.rows; ++r) {
+      const std::uint32_t a = find(r, c.id1), b = find(r, c.id2);
+      if (a == b) throw InputError(where + ": entry " + std::to_string(r) + ": atom id " + std::to_string(f.id[a] + 1) + " paired with itself");
+      const Vec2 d = f.box.minimum_image(f.position[b] - f.position[a]);
+      const double distance = norm(d);
+      const double h = c.overlap >= 0 ? s.at(r, c.overlap) / m_units.length : f.radius[a] + f.radius[b] - distance;
+      if (!(f.radius[a] + f.radius[b] - distance > 0)) continue;  // a neighbour pair, not touching
+      double fn, ft;
+      if (c.fn >= 0) {
+        fn = s.at(r, c.fn) / force;
+        ft = s.at(r, c.ft) / force;
+      } else {
+        // Force on b from a = −(force on a from b); n points from a to b, t = perp(n). Swapping
+        // a and b below flips n and t together, so f_n and f_t keep their values.
+        const Vec2 on_b = Vec2{sum_of(s, r, c.fx), sum_of(s, r, c.fy)} * (-1.0 / force);
+        const Vec2 n = d * (1.0 / distance);
+        fn = dot(on_b, n);
+        ft = dot(on_b, perp(n));
+      }
+      if (!std::isfinite(fn) || !std::isfinite(ft) || !std::isfinite(h))
+        throw InputError(where + ": entry " + std::to_string(r) + ": force or overlap is not finite");
+      rows.push_back({std::min(a, b), std::max(a, b), fn, ft, h});
+    }
+    std::sort(rows.begin(), rows.end(), [](const Row& u, const Row& v) { return u.i != v.i ? u.i < v.i : u.j < v.j; });
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      if (k > 0 && rows[k].i == rows[k - 1].i && rows[k].j == rows[k - 1].j)
+        throw InputError(where + ": the pair of atom ids " + std::to_string(f.id[rows[k].i] + 1) + " and " +
+                         std::to_string(f.id[rows[k].j] + 1) + " is listed twice (dump with newton on)");
+      f.contacts.push_back(rows[k].i, rows[k].j, rows[k].fn, rows[k].ft, rows[k].h);
+    }
+  }
+
+  long snapshots() const { return m_snapshots; }
+  double strain() const { return m_strain; }
+
+ private:
+  double grain_mass(const DumpSnapshot& s, std::size_t r, double radius, const std::string& where) const {
+    if (m_columns->mass >= 0) {
+      const double m = s.at(r, m_columns->mass);
+      if (!(m > 0) || !std::isfinite(m)) throw InputError(where + ": mass " + show(m) + " is not > 0");
+      return m;
+    }
+    if (!std::isfinite(m_o.density))
+      throw InputError(where + ": no mass column; give --density (mass per area: m = density pi r^2)");
+    return m_o.density * std::numbers::pi * radius * radius;
+  }
+
+  const ImportOptions& m_o;
+  LammpsDumpReader& m_atoms;
+  std::optional<AtomColumns> m_columns;
+  std::optional<ContactColumns> m_contact_columns;
+  Units m_units;
+  double m_length = NAN, m_tilt = 0.0, m_height = NAN, m_strain = 0.0;
+  long m_snapshots = 0;
+  std::vector<std::int64_t> m_ids;
+  std::vector<double> m_radius;
+};
+
+std::string text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+int import_run(int argc, char** argv) {
+  po::options_description options("options");
+  ImportOptions o;
+  options.add_options()("input", po::value(&o.input)->required(), "LAMMPS text dump (dump atom or custom)")(
+      "output,o", po::value(&o.output)->required(), "trajectory to write (*.h5: archive; else a stream)")(
+      "contacts", po::value(&o.contacts), "LAMMPS dump local of the contacts, at the same steps")(
+      "pressure", po::value(&o.pressure)->required(), "imposed pressure sigma_yy, in the dump's units (force/length)")(
+      "shear-rate", po::value(&o.shear_rate)->required(), "imposed shear rate, in the dump's units (1/time)")(
+      "cohesion-number", po::value(&o.cohesion_number), "the run's cohesion number eta (default 0)")(
+      "density", po::value(&o.density), "mass per area when the dump has no mass column (m = density pi r^2)")(
+      "timestep", po::value(&o.timestep), "time per step, when the dump has no ITEM: TIME")(
+      "diameter", po::value(&o.diameter), "unit of length (default: the first snapshot's mean diameter)")(
+      "mass", po::value(&o.mass), "unit of mass (default: the first snapshot's mean mass)")(
+      "contact-columns", po::value(&o.contact_columns),
+      "the contact dump's columns by role, e.g. id1=c_p[1],id2=c_p[2],fx=c_f[1]+c_t[1],fy=c_f[2]+c_t[2] "
+      "(roles: id1 id2, fn ft or fx fy = force on id1 from id2, overlap)");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv,
+             "gs-analyze import DUMP [--contacts LOCAL] --pressure P --shear-rate RATE -o RUN\n\n"
+             "Imports a LAMMPS run (a 2D dump with id, x y or xs ys, vx vy, radius or diameter, and\n"
+             "optionally mass, omegaz; its dump local of contacts) into a trajectory in reduced units\n"
+             "(d = m = P = 1), with the observables recomputed from the contacts, so that every\n"
+             "analysis runs on it (docs/trajectory-format.md, \"Importing a LAMMPS run\").",
+             options, positional, vm))
+    return exit_ok;
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v)) throw UsageError(std::string("--") + name + " must be > 0; got " + show(v));
+  };
+  positive(o.pressure, "pressure");
+  positive(o.shear_rate, "shear-rate");
+  for (auto [v, name] : {std::pair{o.density, "density"}, {o.timestep, "timestep"}, {o.diameter, "diameter"}, {o.mass, "mass"}})
+    if (vm.count(name)) positive(v, name);
+  if (!(o.cohesion_number >= 0) || !std::isfinite(o.cohesion_number))
+    throw UsageError("--cohesion-number must be >= 0; got " + show(o.cohesion_number));
+  refuse_overwriting(o.input, o.output);
+  if (!o.contacts.empty()) refuse_overwriting(o.contacts, o.output);
+  if (!o.contact_columns.empty() && o.contacts.empty()) throw UsageError("--contact-columns needs --contacts");
+
+  LammpsDumpReader atoms(o.input, "ATOMS");
+  std::optional<LammpsDumpReader> contacts;
+  if (!o.contacts.empty()) contacts.emplace(o.contacts, "ENTRIES");
+  DumpSnapshot snapshot, local;
+  if (!atoms.next(snapshot)) throw InputError(o.input + ": no snapshot (not a LAMMPS text dump?)");
+  Importer importer(o, atoms);
+  importer.start(snapshot);
+  const Units& u = importer.units();
+  std::string command;
+  for (int k = 0; k < argc; ++k) command += (k ? " " : "gs-analyze ") + std::string(argv[k]);
+  const Parameters parameters = {
+      {"version", granshear_version},
+      {"command_line", command},
+      {"grains", std::to_string(snapshot.rows)},
+      {"inertial_number", text(importer.reduced_shear_rate())},
+      {"cohesion_number", text(o.cohesion_number)},
+      {"imported_from", o.input},
+      {"imported_contacts", o.contacts.empty() ? "none" : o.contacts},
+      {"import_length_unit", text(u.length)},
+      {"import_mass_unit", text(u.mass)},
+      {"import_time_unit", text(u.time)},
+      {"import_pressure", text(o.pressure)},
+      {"import_shear_rate", text(o.shear_rate)},
+  };
+  auto writer = open_writer(o.output, format_for(o.output), parameters);
+  double first_time = NAN, last_time = NAN, first_strain = NAN;
+  do {
+    Frame f = importer.frame(snapshot);
+    if (contacts) {
+      if (!contacts->next(local))
+        throw InputError(o.contacts + ": ends at snapshot " + std::to_string(contacts->count()) +
+                         " where the atom dump has step " + std::to_string(f.step));
+      importer.add_contacts(f, local, contacts->where(local));
+    }
+    try {
+      f.validate();
+    } catch (const InputError& e) {
+      throw InputError(atoms.where(snapshot) + ": " + e.what());
+    }
+    if (std::isnan(first_time)) first_time = f.time, first_strain = f.strain;
+    last_time = f.time;
+    writer->write(f);
+    if (contacts) writer->write(frame_observables(f, importer.reduced_shear_rate()));
+  } while (atoms.next(snapshot));
+  if (contacts && contacts->next(local))
+    throw InputError(contacts->where(local) + ": past the atom dump's last snapshot");
+  writer->close();
+  const double measured = (importer.strain() - first_strain) / (last_time - first_time);
+  std::cout << "imported " << importer.snapshots() << " snapshots of " << snapshot.rows << " grains from "
+            << o.input << (contacts ? " and " + o.contacts : std::string(" (no contacts: frames only; rheology needs "
+                                                                            "--contacts)"))
+            << " into " << o.output << "\nunits: d = " << show(u.length) << ", m = " << show(u.mass)
+            << ", sqrt(m/P) = " << show(u.time) << "; I = " << show(importer.reduced_shear_rate()) << "\n";
+  if (importer.snapshots() > 1 && std::abs(measured / importer.reduced_shear_rate() - 1.0) > 0.01)
+    std::cerr << "gs-analyze: warning: " << o.input << ": the tilt gives a mean shear rate of "
+              << brief(measured / u.time) << ", not the " << show(o.shear_rate) << " of --shear-rate\n";
+  return exit_ok;
+}
+
+}  // namespace gs::analyze

@@ -1,0 +1,182 @@
+#include "lammps_dump.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <sstream>
+
+#include "error.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+std::vector<std::string_view> split(std::string_view text) {
+  std::vector<std::string_view> out;
+  std::size_t k = 0;
+  while (k < text.size()) {
+    while (k < text.size() && blank(text[k])) ++k;
+    const std::size_t start = k;
+    while (k < text.size() && !blank(text[k])) ++k;
+    if (k > start) out.push_back(text.substr(start, k - start));
+  }
+  return out;
+}
+
+/// Parses the whole token as a number; false if any of it is not.
+template <typename T>
+bool number(std::string_view token, T& out) {
+  const char* end = token.data() + token.size();
+  const auto [ptr, ec] = std::from_chars(token.data(), end, out);
+  return ec == std::errc() && ptr == end;
+}
+
+bool starts_with(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
+
+}  // namespace
+
+int DumpSnapshot::column(std::string_view name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+LammpsDumpReader::LammpsDumpReader(const std::string& path, std::string rows)
+    : m_path(path), m_rows(std::move(rows)), m_in(path) {
+  if (!m_in) throw InputError("cannot open " + path);
+}
+
+bool LammpsDumpReader::line(std::string& out) {
+  if (m_has_pending) {
+    out = std::move(m_pending);
+    m_has_pending = false;
+    return true;
+  }
+  if (!std::getline(m_in, out)) {
+    if (m_in.bad()) fail("read error");
+    return false;
+  }
+  ++m_line;
+  if (!out.empty() && out.back() == '\r') out.pop_back();
+  return true;
+}
+
+void LammpsDumpReader::fail(const std::string& what) const {
+  throw InputError(m_path + ": snapshot " + std::to_string(m_count) +
+                   (m_step >= 0 ? " (step " + std::to_string(m_step) + ")" : std::string()) + ", line " +
+                   std::to_string(m_line) + ": " + what);
+}
+
+std::string LammpsDumpReader::where(const DumpSnapshot& s) const {
+  return m_path + ": snapshot " + std::to_string(m_count - 1) + " (step " + std::to_string(s.step) + ")";
+}
+
+bool LammpsDumpReader::next(DumpSnapshot& out) {
+  std::string text;
+  do {
+    if (!line(text)) return false;
+  } while (split(text).empty());
+  const std::int64_t previous_step = m_step;
+  m_step = -1;
+  out = DumpSnapshot{};
+  bool have_step = false, have_box = false;
+  long long count = -1;
+  const std::string rows_item = "ITEM: " + m_rows;
+  const std::string count_item = "ITEM: NUMBER OF " + m_rows;
+  auto value_line = [&](const char* item) {
+    if (!line(text)) fail(std::string("the file ends after ITEM: ") + item);
+    return split(text);
+  };
+  for (;;) {
+    if (!starts_with(text, "ITEM:")) fail("expected an ITEM: line; got '" + text.substr(0, 60) + "'");
+    if (text == "ITEM: TIMESTEP") {
+      const auto v = value_line("TIMESTEP");
+      if (v.size() != 1 || !number(v[0], out.step) || out.step < 0)
+        fail("ITEM: TIMESTEP is not a non-negative integer: '" + text + "'");
+      if (out.step <= previous_step)
+        fail("step " + std::to_string(out.step) + " follows step " + std::to_string(previous_step) +
+             ": steps must increase");
+      m_step = out.step;
+      have_step = true;
+    } else if (text == "ITEM: TIME") {
+      const auto v = value_line("TIME");
+      if (v.size() != 1 || !number(v[0], out.time) || !std::isfinite(out.time))
+        fail("ITEM: TIME is not a finite number: '" + text + "'");
+    } else if (text == "ITEM: UNITS") {
+      value_line("UNITS");
+    } else if (text == count_item) {
+      const auto v = value_line(count_item.c_str() + 6);
+      if (v.size() != 1 || !number(v[0], count) || count < 0)
+        fail(count_item + " is not a non-negative integer: '" + text + "'");
+    } else if (starts_with(text, "ITEM: BOX BOUNDS")) {
+      const auto words = split(std::string_view(text).substr(16));
+      out.triclinic = !words.empty() && words[0] == "xy";
+      const std::size_t flags = out.triclinic ? 3 : 0;
+      if (!words.empty() && (words[0] == "abc" || words[0] == "origin"))
+        fail("a general triclinic box (ITEM: BOX BOUNDS abc origin) is not a Lees-Edwards cell; "
+             "dump with a restricted triclinic box");
+      if (words.size() != flags + 3 || (out.triclinic && (words[1] != "xz" || words[2] != "yz")))
+        fail("unreadable ITEM: BOX BOUNDS '" + text + "'");
+      for (int axis = 0; axis < 2; ++axis)
+        if (words[flags + axis] != "pp")
+          fail(std::string("the box is not periodic in ") + "xy"[axis] + " (boundary '" +
+               std::string(words[flags + axis]) + "'): not a bi-periodic shear cell");
+      double bound[3][3] = {};
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto v = value_line("BOX BOUNDS");
+        const std::size_t want = out.triclinic ? 3 : 2;
+        if (v.size() != want) fail("a box bound line has " + std::to_string(v.size()) + " numbers, not " +
+                                   std::to_string(want) + ": '" + text + "'");
+        for (std::size_t c = 0; c < want; ++c)
+          if (!number(v[c], bound[axis][c]) || !std::isfinite(bound[axis][c]))
+            fail("box bound '" + std::string(v[c]) + "' is not a finite number");
+      }
+      out.xy = out.triclinic ? bound[0][2] : 0.0;
+      if (out.triclinic && (bound[1][2] != 0.0 || bound[2][2] != 0.0))
+        fail("the box has an xz or yz tilt: not a 2D cell sheared along x");
+      out.xlo = bound[0][0] - std::min(0.0, out.xy);
+      out.xhi = bound[0][1] - std::max(0.0, out.xy);
+      out.ylo = bound[1][0];
+      out.yhi = bound[1][1];
+      if (!(out.xhi > out.xlo) || !(out.yhi > out.ylo))
+        fail("the box is empty: x in [" + show(out.xlo) + ", " + show(out.xhi) + "), y in [" + show(out.ylo) +
+             ", " + show(out.yhi) + ")");
+      have_box = true;
+    } else if (starts_with(text, rows_item + " ") || text == rows_item) {
+      if (!have_step) fail(rows_item + " before ITEM: TIMESTEP");
+      if (count < 0) fail(rows_item + " before " + count_item);
+      if (!have_box) fail(rows_item + " before ITEM: BOX BOUNDS");
+      for (const auto name : split(std::string_view(text).substr(rows_item.size())))
+        out.columns.emplace_back(name);
+      if (out.columns.empty()) fail(rows_item + " names no columns");
+      const std::size_t width = out.columns.size();
+      out.rows = static_cast<std::size_t>(count);
+      out.values.resize(out.rows * width);
+      for (std::size_t r = 0; r < out.rows; ++r) {
+        if (!line(text))
+          fail("the file ends after " + std::to_string(r) + " of " + std::to_string(count) + " rows");
+        const auto v = split(text);
+        if (v.size() != width)
+          fail("row " + std::to_string(r) + " has " + std::to_string(v.size()) + " values for " +
+               std::to_string(width) + " columns");
+        for (std::size_t c = 0; c < width; ++c)
+          if (!number(v[c], out.values[r * width + c]))
+            fail("row " + std::to_string(r) + ", column " + out.columns[c] + ": '" + std::string(v[c]) +
+                 "' is not a number");
+      }
+      ++m_count;
+      return true;
+    } else if (starts_with(text, "ITEM: ATOMS") || starts_with(text, "ITEM: ENTRIES") ||
+               starts_with(text, "ITEM: NUMBER OF ")) {
+      const bool atoms = text.find("ATOMS") != std::string::npos;
+      fail("'" + text.substr(0, 40) + "': this file holds " +
+           (atoms ? "per-atom rows (a dump atom or custom)" : "local rows (a dump local)") + ", not " +
+           (m_rows == "ATOMS" ? "atoms" : "local entries"));
+    } else {
+      fail("unknown item '" + text.substr(0, 60) + "'");
+    }
+    if (!line(text)) fail("the file ends before " + rows_item);
+  }
+}
+
+}  // namespace gs::analyze

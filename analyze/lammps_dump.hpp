@@ -1,0 +1,59 @@
+// Reading LAMMPS text dumps (dump atom/custom and dump local), one snapshot at a time.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gs::analyze {
+
+/// One snapshot of a LAMMPS text dump: its step, its time (ITEM: TIME, NaN when absent), the box
+/// with LAMMPS's bounding-box rules undone, and a table of numbers (rows × columns, the column
+/// names as the ITEM: ATOMS or ITEM: ENTRIES line gives them).
+struct DumpSnapshot {
+  std::int64_t step = 0;
+  double time = NAN;
+  /// The cell [xlo, xhi) × [ylo, yhi) with tilt xy (0 for an orthogonal box). For a triclinic
+  /// box LAMMPS writes xlo_bound = xlo + min(0, xy) and xhi_bound = xhi + max(0, xy) (xz = 0 in
+  /// 2D); these are undone.
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0, xy = 0;
+  bool triclinic = false;
+  std::vector<std::string> columns;
+  std::vector<double> values;
+  std::size_t rows = 0;
+
+  /// The index of a column, or -1.
+  int column(std::string_view name) const;
+  double at(std::size_t row, int column) const { return values[row * columns.size() + column]; }
+};
+
+/// Reads a dump of per-atom rows ("ATOMS") or of local rows ("ENTRIES") snapshot by snapshot.
+/// Anything malformed is an InputError naming the file, the snapshot (index and step), the line
+/// and the value; a dump that ends inside a snapshot is one too.
+class LammpsDumpReader {
+ public:
+  /// `rows` is "ATOMS" or "ENTRIES": the item that counts and heads the rows.
+  LammpsDumpReader(const std::string& path, std::string rows);
+  /// The next snapshot into `out`; false at the end of the file.
+  bool next(DumpSnapshot& out);
+  const std::string& path() const { return m_path; }
+  /// Snapshots read so far.
+  long count() const { return m_count; }
+  /// "FILE: snapshot K (step S)" for messages about the last snapshot read.
+  std::string where(const DumpSnapshot& s) const;
+
+ private:
+  bool line(std::string& out);
+  [[noreturn]] void fail(const std::string& what) const;
+  std::string m_path, m_rows;
+  std::ifstream m_in;
+  std::string m_pending;  ///< a line read ahead (the ITEM that starts the next snapshot)
+  bool m_has_pending = false;
+  long m_line = 0, m_count = 0;
+  std::int64_t m_step = -1;
+};
+
+}  // namespace gs::analyze
