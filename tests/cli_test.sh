@@ -36,7 +36,7 @@ expect() {  # expect NAME CONDITION...
 check sim-help 0 "$sim" --help
 expect sim-help-text grep -q -- --inertial-number out.txt
 check analyze-help 0 "$analyze" --help
-for sub in info pack cat export clusters profile; do
+for sub in info pack cat export import clusters profile; do
   check "analyze-$sub-help" 0 "$analyze" "$sub" --help
   expect "analyze-$sub-help-text" grep -q usage out.txt
 done
@@ -89,6 +89,40 @@ expect export-header grep -q 'ITEM: BOX BOUNDS xy xz yz pp pp pp' dump.lammps
 expect export-local grep -q 'ITEM: ENTRIES index id1 id2 fn ft overlap' dump.local
 check export-xyz 0 "$analyze" export piped.h5 --format xyz -o run.xyz
 expect export-xyz-lattice grep -q 'Lattice=' run.xyz
+expect export-ids-from-one grep -q '^ITEM: TIME$' dump.lammps
+expect export-ids-from-one awk '/^ITEM: ATOMS/ {getline; exit ($1 == 1) ? 0 : 1}' dump.lammps
+expect export-xyz-species awk 'NR == 3 {exit ($1 == "X") ? 0 : 1}' run.xyz
+# Import: the export read back is the run; what is missing or inconsistent is one line, no file.
+check import 0 "$analyze" import dump.lammps --contacts dump.local --pressure 1 --shear-rate 0.1 \
+  --diameter 1 --mass 1 -o imported.h5
+expect import-frames /usr/bin/python3 -c "
+import h5py, numpy as np, sys
+a, b = h5py.File('piped.h5'), h5py.File('imported.h5')
+p, q = a['particles/disks'], b['particles/disks']
+same = np.abs(p['position/value'][:] - q['position/value'][:]).max() < 1e-12 and \
+  (p['id'][:] == q['id'][:]).all() and (a['contacts/pair'][:] == b['contacts/pair'][:]).all() and \
+  (a['contacts/normal_force'][:] == b['contacts/normal_force'][:]).all()
+sys.exit(0 if same and b['observables/stress/value'].shape[0] == p['position/value'].shape[0] else 1)"
+check import-no-pressure 2 "$analyze" import dump.lammps --shear-rate 0.1 -o never.h5
+check import-contacts-empty 1 "$analyze" import dump.lammps --pressure 1 --shear-rate 0.1 -o never.h5 \
+  --contacts /dev/null
+expect import-contacts-empty-says grep -q '/dev/null: ends at snapshot 0' err.txt
+sed 's/ radius mass omegaz/ radius omegaz/; /^ITEM: ATOMS/,/^ITEM:/ s/^\([0-9]* 1 [^ ]* [^ ]* 0 [^ ]* [^ ]* 0 [^ ]*\) [^ ]* /\1 /' \
+  dump.lammps >massless.lammps
+check import-needs-density 1 "$analyze" import massless.lammps --pressure 1 --shear-rate 0.1 -o never.h5
+expect import-needs-density-says grep -q 'no mass column; give --density' err.txt
+check import-density 0 "$analyze" import massless.lammps --pressure 1 --shear-rate 0.1 --density 1.27 -o massless.h5
+sed '0,/^ITEM: NUMBER OF ENTRIES/ s/^ITEM: TIMESTEP$/ITEM: TIMESTEP/; 0,/^ITEM: TIMESTEP$/!b; n; s/^.*$/1/' \
+  dump.local >shifted.local
+check import-steps-differ 1 "$analyze" import dump.lammps --contacts shifted.local --pressure 1 --shear-rate 0.1 \
+  --mass 1 -o never.h5
+expect import-steps-differ-says grep -q 'must share their steps' err.txt
+head -c 2000 dump.lammps >cut.lammps
+check import-truncated 1 "$analyze" import cut.lammps --pressure 1 --shear-rate 0.1 --mass 1 -o never.h5
+expect import-truncated-says grep -q 'cut.lammps: snapshot 0 (step 0), line [0-9]*:' err.txt
+check import-not-a-dump 1 "$analyze" import piped.h5 --pressure 1 --shear-rate 0.1 -o never.h5
+check import-local-as-atoms 1 "$analyze" import dump.local --pressure 1 --shear-rate 0.1 -o never.h5
+expect import-wrote-nothing test ! -e never.h5
 
 # The analyses on a short dense run.
 "$sim" -N 300 --strain 6 --frame-every 0.1 -q -o dense.h5
