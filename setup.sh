@@ -6,7 +6,7 @@ cd "$(dirname "$0")"
 
 packages=(build-essential cmake pkg-config libhdf5-dev zlib1g-dev hdf5-tools libcgal-dev libfftw3-dev
           libboost-program-options-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          python3-h5py python3-matplotlib python3-numpy snakemake)
+          python3-h5py python3-matplotlib python3-numpy snakemake lammps python3-ase)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
@@ -31,7 +31,7 @@ echo "== steady-state rheology =="
 ./build/gs-analyze rheology demo/run.h5
 echo "== radical tessellation of every frame =="
 ./build/gs-analyze tessellate demo/run.h5 -o demo/tessellated.h5
-echo "== correlation of the local solid fraction, steady state (strain >= 4) =="
-./build/gs-analyze cat demo/tessellated.h5 --frames 40: | ./build/gs-analyze correlate - | head -2
-echo "== contact persistence, steady state (strain >= 4) =="
-./build/gs-analyze persistence demo/run.h5 --from-strain 4 | head -1
+echo "== correlation of the local solid fraction over the steady state rheology detects =="
+./build/gs-analyze correlate demo/tessellated.h5 | head -2
+echo "== contact persistence over the same steady state =="
+./build/gs-analyze persistence demo/run.h5 | head -1

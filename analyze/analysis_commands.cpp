@@ -44,11 +44,6 @@ void require_positive(const std::string& flag, double value) {
   if (!(value > 0 && std::isfinite(value))) throw UsageError(flag + " must be > 0 and finite; got " + show(value));
 }
 
-void require_strain(const po::variables_map& vm, double from_strain) {
-  if (vm.count("from-strain") && !std::isfinite(from_strain))
-    throw UsageError("--from-strain must be finite; got " + show(from_strain));
-}
-
 void print_fit(std::ostream& out, const std::string& name, const ExponentialFit& f) {
   out << std::setprecision(5);
   if (f.holds)
@@ -251,7 +246,8 @@ int correlate(int argc, char** argv) {
       "method", po::value(&method),
       "fft (default), direct (real-space sum on the same grid) or grains (grain pairs, no grid)")(
       "margin", po::value(&margin), "tessellation image margin, in d (0: automatic)")(
-      "from-strain", po::value(&from_strain), "use only frames at this strain or later (skip the transient)")(
+      "from-strain", po::value(&from_strain),
+      "use only frames at this strain or later (default: from the steady state rheology detects)")(
       "threads", po::value(&threads)->default_value(0), "frames analysed at once (0: every core)")(
       "json", "print JSON");
   po::positional_options_description positional;
@@ -268,7 +264,7 @@ int correlate(int argc, char** argv) {
   require_positive("--max-radius", max_radius);
   if (vm.count("fit-min") && !(fit_min >= 0 && std::isfinite(fit_min)))
     throw UsageError("--fit-min must be >= 0 and finite; got " + show(fit_min));
-  require_strain(vm, from_strain);
+  const AnalysisStart start = analysis_start(input, vm.count("from-strain") > 0, from_strain);
   const bool grains = method == "grains";
   if (grains && !vm.count("spacing")) spacing = 0.1;
   auto reader = open_reader(input);
@@ -287,6 +283,7 @@ int correlate(int argc, char** argv) {
     std::optional<GrainCorrelation::Terms> grains;
     std::optional<SolidFractionCorrelation::Terms> grid;
   };
+  double first_strain = NAN, last_strain = NAN;
   map_frames<Terms>(
       *reader, workers,
       [&](Frame& frame, unsigned worker) {
@@ -306,11 +303,15 @@ int correlate(int argc, char** argv) {
           t.grid = field->terms(frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
         return t;
       },
-      [&](Record&, std::optional<Terms>& t) {
+      [&](Record& record, std::optional<Terms>& t) {
         if (t && t->grains) pairs->add(*t->grains);
         if (t && t->grid) field->add(*t->grid);
+        if (const auto* f = std::get_if<Frame>(&record); f && t) {
+          if (std::isnan(first_strain)) first_strain = f->strain;
+          last_strain = f->strain;
+        }
       },
-      [&](const Frame& frame) { return frame.strain >= from_strain; });
+      [&](const Frame& frame) { return frame.strain >= start.strain; });
   report_tail(*reader);
   const std::size_t frames = grains ? pairs->frames() : field->frames();
   if (frames == 0) throw InputError(reader->source() + ": no frame to correlate");
@@ -322,6 +323,9 @@ int correlate(int argc, char** argv) {
   if (vm.count("json")) {
     std::cout << Json()
                      .integer("frames", static_cast<long long>(frames))
+                     .number("from_strain", first_strain)
+                     .number("to_strain", last_strain)
+                     .text("frames_from", start.basis)
                      .text("method", method)
                      .number("spacing", spacing)
                      .array("R", radii)
@@ -332,7 +336,8 @@ int correlate(int argc, char** argv) {
               << "\n";
     return exit_ok;
   }
-  std::cout << "# frames " << frames << ", method " << method << ", spacing "
+  std::cout << "# frames " << frames << " (strain " << brief(first_strain) << " to " << brief(last_strain)
+            << ", from " << start.basis << "), method " << method << ", spacing "
             << spacing << ", anisotropy " << anisotropy << "\n# ";
   print_fit(std::cout, "L_c", fit);
   std::cout << "# R F(R)\n" << std::setprecision(6);
@@ -348,7 +353,8 @@ int persistence(int argc, char** argv) {
   options.add_options()("input", po::value(&inputs)->multitoken()->required(), "runs ('-' = stdin)")(
       "max-lag", po::value(&max_lag), "largest lag in frames (default: half the frames)")(
       "floor", po::value(&floor), "fit P(D) down to this value")(
-      "from-strain", po::value(&from_strain), "use only frames at this strain or later (skip the transient)")(
+      "from-strain", po::value(&from_strain),
+      "use only frames at this strain or later (default: each run from the steady state rheology detects)")(
       "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", -1);
@@ -360,16 +366,22 @@ int persistence(int argc, char** argv) {
     return exit_ok;
   if (max_lag < 0) throw UsageError("--max-lag must be >= 0 (0: half the frames); got " + std::to_string(max_lag));
   if (!(floor > 0 && floor < 1)) throw UsageError("--floor must be in (0, 1); got " + show(floor));
-  require_strain(vm, from_strain);
   std::vector<ContactPersistence> curves;
   std::vector<std::string> names;
+  std::vector<AnalysisStart> starts;
+  std::vector<double> first_strains;
   for (const auto& in : inputs) {
+    starts.push_back(analysis_start(in, vm.count("from-strain") > 0, from_strain));
     auto reader = open_reader(in);
     ContactPersistence p(static_cast<std::size_t>(max_lag));
+    double first = NAN;
     while (auto record = reader->next())
       if (const auto* f = std::get_if<Frame>(&*record)) {
-        if (f->strain >= from_strain) p.add(*f);
+        if (f->strain < starts.back().strain) continue;
+        if (std::isnan(first)) first = f->strain;
+        p.add(*f);
       }
+    first_strains.push_back(first);
     report_tail(*reader);
     try {
       p.compute();
@@ -378,7 +390,7 @@ int persistence(int argc, char** argv) {
     }
     if (p.dropped_frames())
       std::cerr << "gs-analyze: note: " << reader->source() << ": left out the last "
-                << p.dropped_frames() << " frame(s), off the even strain spacing\n";
+                << p.dropped_frames() << " frame(s), off the even time spacing\n";
     curves.push_back(std::move(p));
     names.push_back(reader->source());
   }
@@ -391,6 +403,8 @@ int persistence(int argc, char** argv) {
       runs.push_back(Json()
                          .text("source", names[c])
                          .integer("frames", static_cast<long long>(curves[c].frames()))
+                         .number("from_strain", first_strains[c])
+                         .text("frames_from", starts[c].basis)
                          .array("T", curves[c].time_lags())
                          .array("D", curves[c].strain_lags())
                          .array("P", curves[c].values())
@@ -402,7 +416,8 @@ int persistence(int argc, char** argv) {
     return exit_ok;
   }
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    std::cout << "# " << names[c] << ": " << curves[c].frames() << " frames; ";
+    std::cout << "# " << names[c] << ": " << curves[c].frames() << " frames from strain "
+              << brief(first_strains[c]) << " (" << starts[c].basis << "); ";
     print_fit(std::cout, "D_p", curves[c].fit(floor));
     std::cout << "# T D=shear_rate*T P\n" << std::setprecision(6);
     for (std::size_t k = 0; k < curves[c].values().size(); ++k)

@@ -185,11 +185,10 @@ class Importer {
     else
       throw InputError(where + ": no ITEM: TIME (dump_modify time yes); give --timestep");
     const double height = s.yhi - s.ylo;
-    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt: LAMMPS flips it by ±L when it passes L/2, so a
-    // change between snapshots is taken as the nearest of its lattice-equivalents.
-    if (m_snapshots == 0) {
-      m_strain = s.xy / height;
-    } else {
+    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt, counted from the first snapshot: LAMMPS flips
+    // the tilt by ±L when it passes L/2, so a change between snapshots is taken as the nearest
+    // of its lattice-equivalents (a snapshot at least every L/2 of tilt).
+    if (m_snapshots > 0) {
       double change = s.xy - m_tilt;
       change -= m_length * std::round(change / m_length);
       m_strain += change / (0.5 * (height + m_height));

@@ -63,16 +63,21 @@ void ContactPersistence::compute() {
   if (m_frame_contacts.size() < 2)
     throw InputError("persistence needs at least 2 frames; got " + std::to_string(m_frame_contacts.size()));
   if (m_index.empty()) throw InputError("the trajectory has no contacts in any frame");
-  // Lags need evenly spaced frames. A run's last frame, written at its final step, may fall
-  // off the grid: the evenly spaced prefix is used and the rest counted in dropped_frames().
-  const double spacing = m_frame_strain[1] - m_frame_strain[0];
-  if (!(spacing > 0)) throw InputError("frames do not advance in strain");
+  // Lags need frames evenly spaced in time. A run's last frame, written at its final step, may
+  // fall off the grid: the evenly spaced prefix is used and the rest counted in
+  // dropped_frames(). The strain of a lag is the mean strain spacing times the lag: an engine
+  // whose cell height breathes at a fixed tilt rate (LAMMPS's fix deform) spaces its frames
+  // evenly in time and by a few 1e-3 unevenly in strain.
+  const double time_step = m_frame_time[1] - m_frame_time[0];
+  if (!(time_step > 0)) throw InputError("frames do not advance in time");
+  if (!(m_frame_strain[1] > m_frame_strain[0])) throw InputError("frames do not advance in strain");
   std::size_t frames = 2;
-  while (frames < m_frame_strain.size() &&
-         std::abs(m_frame_strain[frames] - m_frame_strain[frames - 1] - spacing) <= 1e-3 * spacing)
+  while (frames < m_frame_time.size() &&
+         std::abs(m_frame_time[frames] - m_frame_time[frames - 1] - time_step) <= 1e-3 * time_step)
     ++frames;
-  m_dropped = m_frame_strain.size() - frames;
+  m_dropped = m_frame_time.size() - frames;
   const double time_spacing = (m_frame_time[frames - 1] - m_frame_time[0]) / double(frames - 1);
+  const double spacing = (m_frame_strain[frames - 1] - m_frame_strain[0]) / double(frames - 1);
   const std::size_t words = (frames + 63) / 64;
   const std::size_t contacts = m_index.size();
   std::vector<std::uint64_t> bits(contacts * words, 0);

@@ -19,11 +19,11 @@ class ContactPersistence {
   explicit ContactPersistence(std::size_t max_lag = 0) : m_max_lag(max_lag) {}
 
   void add(const Frame& frame);
-  /// Throws InputError if no frame had contacts or fewer than 2 frames are evenly spaced.
+  /// Throws InputError if no frame had contacts or fewer than 2 frames are evenly spaced in time.
   void compute();
 
   std::size_t frames() const { return m_frame_strain.size() - m_dropped; }
-  /// Trailing frames left out because they break the even spacing in strain.
+  /// Trailing frames left out because they break the even spacing in time.
   std::size_t dropped_frames() const { return m_dropped; }
   /// D = γ̇ T of each lag (strain), and P(D); P(0) = 1.
   const std::vector<double>& strain_lags() const { return m_lags; }

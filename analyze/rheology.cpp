@@ -97,6 +97,20 @@ Rheology steady_rheology(const std::vector<Observables>& o, double inertial_numb
   return r;
 }
 
+AnalysisStart analysis_start(const std::string& input, bool given, double strain) {
+  if (given) {
+    if (!std::isfinite(strain)) throw UsageError("--from-strain must be finite; got " + show(strain));
+    return {strain, "--from-strain"};
+  }
+  if (input == "-") return {-INFINITY, "all frames: a stream on stdin cannot be read twice for its steady state"};
+  try {
+    const Rheology r = measure_rheology(input, false);
+    return {r.steady_strain, "the steady state rheology detects"};
+  } catch (const InputError& e) {
+    return {-INFINITY, std::string("all frames: no steady state to detect (") + e.what() + ")"};
+  }
+}
+
 Rheology measure_rheology(const std::string& path, bool profile) {
   auto reader = open_reader(path);
   std::vector<Observables> o;

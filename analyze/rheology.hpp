@@ -45,6 +45,15 @@ Rheology steady_rheology(const std::vector<Observables>& samples, double inertia
 /// state stays "unknown"). Throws InputError for fewer than 16 samples.
 Rheology measure_rheology(const std::string& path, bool profile = true);
 
+/// Where an analysis of a run's frames starts, and why: `--from-strain` when given; else the
+/// steady state that `rheology` detects; else (a stream on stdin, which cannot be read twice; a
+/// run without enough observables) its first frame. `basis` says which, for the reports.
+struct AnalysisStart {
+  double strain = -INFINITY;
+  std::string basis;
+};
+AnalysisStart analysis_start(const std::string& input, bool given, double strain);
+
 /// The value of a numeric run parameter, or fallback when it is absent or not a number.
 double numeric_parameter(const Parameters& p, const std::string& key, double fallback);
 

@@ -31,17 +31,6 @@ double fraction_true(const std::vector<bool>& flags) {
   return double(std::count(flags.begin(), flags.end(), true)) / double(flags.size());
 }
 
-/// The first strain of the analysis: the option when given, else the steady state that
-/// `rheology` detects (a stream on stdin cannot be read twice: from its start).
-double start_strain(const std::string& input, const po::variables_map& vm, double given) {
-  if (vm.count("from-strain")) {
-    if (!std::isfinite(given)) throw UsageError("--from-strain must be finite; got " + show(given));
-    return given;
-  }
-  if (input == "-") return -INFINITY;
-  return measure_rheology(input, false).steady_strain;
-}
-
 /// Histogram of positive values on bins whose edges grow by a factor 2 from `first`.
 void log_histogram(const std::vector<double>& values, double first, double per,
                    std::vector<double>& edges, std::vector<double>& counts) {
@@ -91,7 +80,7 @@ int clusters(int argc, char** argv) {
              options, positional, vm))
     return exit_ok;
   const BondRule rule = parse_bond_rule(rule_name);
-  const double start = start_strain(input, vm, from_strain);
+  const double start = analysis_start(input, vm.count("from-strain") > 0, from_strain).strain;
   const bool voids = !vm.count("no-voids");
   ContactClusters clusters(rule, duration, tracked);
   VoidRegions regions(threshold);
@@ -258,7 +247,7 @@ int profile(int argc, char** argv) {
                          "(a loose layer along the whole cell).",
              options, positional, vm))
     return exit_ok;
-  const double start = start_strain(input, vm, from_strain);
+  const double start = analysis_start(input, vm.count("from-strain") > 0, from_strain).strain;
   auto reader = open_reader(input);
   if (!vm.count("shear-rate")) {
     rate = shear_rate_of(reader->parameters());

@@ -86,3 +86,10 @@ set_tests_properties(integration.accuracy_charts PROPERTIES LABELS integration T
 
 set(GS_TEST_LIBS gs_analysis gs_engine)
 gs_test(test_import unit test_import.cpp)
+
+# Exports read back by LAMMPS and ASE, a LAMMPS-written dump imported (skipped without them).
+add_test(NAME integration.exchange COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exchange_test.sh
+         $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
+set_tests_properties(integration.exchange PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME validate.two_engines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_engines.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(validate.two_engines PROPERTIES LABELS validate TIMEOUT 1800 SKIP_RETURN_CODE 77)

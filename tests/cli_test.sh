@@ -148,6 +148,22 @@ print('max |F_fft - F_direct| =', d)
 sys.exit(0 if d < 0.02 and abs(a['F'][0] - 1) < 1e-12 else 1)"
 check persistence 0 "$analyze" persistence dense.h5 --json
 expect persistence-fit grep -q '"persistence_strain"' out.txt
+# By default correlate and persistence start where rheology finds the steady state, and say so.
+"$analyze" rheology dense.h5 --json >dense.rheology.json
+expect correlate-starts-steady /usr/bin/python3 -c "
+import json, sys
+r, c, p = json.load(open('dense.rheology.json')), json.load(open('fft.json')), json.load(open('out.txt'))['runs'][0]
+start = r['steady_from_strain']
+ok = c['frames_from'] == p['frames_from'] == 'the steady state rheology detects'
+ok = ok and start > 0 and start <= c['from_strain'] < start + 0.1 and start <= p['from_strain'] < start + 0.1
+sys.exit(0 if ok else 1)"
+check correlate-from-strain 0 "$analyze" correlate dense.h5 --from-strain 5 --json
+expect correlate-from-strain-says /usr/bin/python3 -c "
+import json, sys
+c = json.load(open('out.txt'))
+sys.exit(0 if c['frames_from'] == '--from-strain' and 5 <= c['from_strain'] < 5.1 else 1)"
+check persistence-says-frames 0 "$analyze" persistence dense.h5
+expect persistence-says-frames-text grep -q 'frames from strain [0-9.]* (the steady state rheology detects)' out.txt
 # Frames analysed on 2 threads give what 1 thread gives, byte for byte, in the same order
 # (61 frames, observables between them).
 for t in 1 2; do

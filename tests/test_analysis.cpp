@@ -265,7 +265,9 @@ TEST(Correlation, GrainPairCellsFindEveryPairOfTheAllPairsSum) {
         }
       for (std::size_t b = 0; b < sum.size(); ++b) {
         ASSERT_EQ(t.count[b], count[b]) << "offset " << offset << " reach " << reach << " bin " << b;
-        if (count[b] > 0) EXPECT_NEAR(t.sum[b], sum[b] / (count[b] * variance), 1e-12) << b;
+        if (count[b] > 0) {
+          EXPECT_NEAR(t.sum[b], sum[b] / (count[b] * variance), 1e-12) << b;
+        }
       }
     }
   }

@@ -20,6 +20,8 @@ COMMANDS = {
     "correlation-scan": ("granshear.steps.correlation_scan", "the correlation-length accuracy scan"),
     "margin-scan": ("granshear.steps.margin_scan", "the tessellation margin scan"),
     "seed-check": ("granshear.steps.seed_check", "compare two seeds of a campaign run by run"),
+    "engines": ("granshear.steps.engines", "the two-engine table of docs/validation.md"),
+    "lammps-scene": ("granshear.steps.lammps_scene", "gs-sim's scene as LAMMPS input, from a gs-sim frame"),
 }
 
 

@@ -41,7 +41,7 @@ for n in "${sizes[@]}"; do
       --observe-every 100 --threads "$2" -q -o "$work/run$3.gs" --summary "$work/summary$3.json"
   }
   declare -A result=()
-  [ "$have_lammps" -eq 1 ] && /usr/bin/python3 "$root/tests/bench/lammps_scene.py" "$prep" "$work" "$steps"
+  [ "$have_lammps" -eq 1 ] && /usr/bin/python3 "$root/python/granshear" lammps-scene "$prep" "$work" "$steps"
   lammps_runs=""
   granular_runs=""
   for r in $(seq "$repeat"); do
