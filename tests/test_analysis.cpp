@@ -113,6 +113,7 @@ TEST(Persistence, AContactThatBreaksAndReformsCountsAsActive) {
   for (int t = 0; t < 3; ++t) {
     Frame g = f;
     g.strain = 0.1 * t;
+    g.time = 1.0 * t;
     if (t != 1) g.contacts.push_back(2, 3, 1.0, 0.0, 1e-3);  // broken at frame 1 only
     g.contacts.push_back(5, 6, 1.0, 0.0, 1e-3);
     p.add(g);
@@ -120,6 +121,27 @@ TEST(Persistence, AContactThatBreaksAndReformsCountsAsActive) {
   p.compute();
   EXPECT_DOUBLE_EQ(p.values()[2], 1.0);        // both contacts of frame 0 are active at frame 2
   EXPECT_DOUBLE_EQ(p.values()[1], 2.0 / 3.0);  // (1 + 1) of the (2 + 1) contacts at origins 0, 1
+}
+
+// An engine whose cell height breathes at a fixed tilt rate (LAMMPS's fix deform) writes
+// frames evenly in time and by a few 1e-3 unevenly in strain: every frame is used, and a lag's
+// strain is the mean spacing; a frame off the time grid is left out.
+TEST(Persistence, FramesEvenInTimeAreUsedWhenTheirStrainsBreathe) {
+  const Frame f = test::random_frame(10, 0, Box(10.0, 10.0, 0.0), 0, 1);
+  const double strains[] = {0.0, 0.1003, 0.1998, 0.3004, 0.4, 0.47};
+  const double times[] = {0.0, 1.0, 2.0, 3.0, 4.0, 4.7};
+  ContactPersistence p(3);
+  for (int t = 0; t < 6; ++t) {
+    Frame g = f;
+    g.strain = strains[t];
+    g.time = times[t];
+    g.contacts.push_back(5, 6, 1.0, 0.0, 1e-3);
+    p.add(g);
+  }
+  p.compute();
+  EXPECT_EQ(p.dropped_frames(), 1u);
+  EXPECT_DOUBLE_EQ(p.strain_lags()[1], 0.1);
+  EXPECT_DOUBLE_EQ(p.time_lags()[3], 3.0);
 }
 
 TEST(Persistence, NoContactsIsAnError) {
