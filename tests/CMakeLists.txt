@@ -93,3 +93,6 @@ add_test(NAME integration.exchange COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exch
 set_tests_properties(integration.exchange PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME validate.two_engines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_engines.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(validate.two_engines PROPERTIES LABELS validate TIMEOUT 1800 SKIP_RETURN_CODE 77)
+# The campaign through a real single-node Slurm, one job cancelled (skipped without slurm-wlm).
+add_test(NAME validate.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(validate.slurm PROPERTIES LABELS validate TIMEOUT 900 SKIP_RETURN_CODE 77)

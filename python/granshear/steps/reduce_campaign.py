@@ -18,6 +18,7 @@ def main(argv=None):
     parser.add_argument("--runs", required=True)
     parser.add_argument("--laws", required=True)
     parser.add_argument("--snapshots", default="")
+    parser.add_argument("--settings", help="the campaign's settings (JSON), stored in the archive")
     parser.add_argument("--output", required=True)
     parser.add_argument("analyses", nargs="+")
     args = parser.parse_args(argv)
@@ -26,6 +27,9 @@ def main(argv=None):
     temporary = args.output + ".tmp"
     with h5py.File(temporary, "w") as out:
         out.attrs["description"] = "granshear campaign, reduced: see data/workflow/README.md"
+        if args.settings:
+            with open(args.settings) as f:
+                out.attrs["campaign_settings"] = f.read()
         runs = out.create_group("runs")
         for path in sorted(args.analyses):
             name = os.path.basename(path).replace(".analysis.json", "")
