@@ -13,6 +13,20 @@ for n in 1 2 3 4 5 6; do
     test -s "$work/mini/figures/fig$n.$ext" || { echo "missing fig$n.$ext"; exit 1; }
   done
 done
+# The reduced archive stands for its grid: with the raw runs and Snakemake's metadata gone (a
+# fresh clone), the same config rebuilds nothing, and a new grid rebuilds the archive.
+mv "$work/mini/runs" "$work/runs.kept"
+rm -rf "$work/.snakemake"
+dry() { GS_BIN=$1 snakemake -s "$root/data/workflow/Snakefile" -d "$work" --configfile "$work/config_mini.yaml" -n "${@:2}" 2>&1 || true; }
+plan=$(dry "$1")
+grep -q "Nothing to be done" <<<"$plan" || { echo "the unchanged grid reruns: $plan"; exit 1; }
+plan=$(dry "$1" --config 'cohesion_numbers=[0, 2, 5]')
+grep -q "^rule reduce:" <<<"$plan" || { echo "a new grid does not rebuild the reduced archive"; exit 1; }
+plan=$(dry "$1" --config 'grains=300')
+grep -q "^rule reduce:" <<<"$plan" || { echo "a new N does not rebuild the reduced archive"; exit 1; }
+plan=$(dry "$1")
+grep -q "Nothing to be done" <<<"$plan" || { echo "back to the archive's grid, it still reruns"; exit 1; }
+mv "$work/runs.kept" "$work/mini/runs"
 # The figures come from the reduced archive alone: redraw them without the raw runs.
 rm -rf "$work/mini/runs" "$work/mini/figures"
 /usr/bin/python3 "$root/python/granshear" paper "$work/mini/campaign/reduced.h5" "$work/mini/figures"
