@@ -30,8 +30,17 @@ MARKER_CYCLE = "Dv^<os>ph*XdP8H"
 CURVE_ETAS = (0, 1, 2, 5, 10, 20, 50, 100)  # the curves drawn in panels (a) of Figs. 3 and 4
 
 
-def save(fig, out, name):
-    fig.tight_layout()
+ERROR_BAR_NOTE = "Error bars: block-average standard errors; where none shows, it is smaller than the symbol"
+
+
+def save(fig, out, name, caption=None, room=0.0):
+    """Writes PNG and PDF; `caption` goes below the panels (notes that would cover data), with
+    `room` (a fraction of the height) left free above it for a figure legend."""
+    if caption:
+        fig.text(0.01, 0.01, caption, fontsize=7, va="bottom", ha="left")
+        fig.tight_layout(rect=(0, 0.045 * (1 + caption.count("\n")) + room, 1, 1))
+    else:
+        fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=150)
     plt.close(fig)
@@ -109,8 +118,9 @@ def figure_1(f, out):
 
 
 def figure_2(f, runs, etas, inertials, out):
-    fig, (a, b, c) = plt.subplots(1, 3, figsize=(16, 4.6))
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(16, 5.4))
     colours = plt.get_cmap("viridis")
+    no_fit = []
     for k, e in enumerate(etas):
         sel = series(runs, eta=e)
         I = np.array([g.attrs["measured_inertial_number"] for _, g in sel])
@@ -124,18 +134,30 @@ def figure_2(f, runs, etas, inertials, out):
                         label=f"η = {e:g}")
             ax.errorbar(I[~point], y[~point, 0], y[~point, 1], fmt=m, color=colour, capsize=2,
                         mfc="none")
+        # Every fit drawn and labelled with its η at its right end: solid where the law holds,
+        # dotted where it fails (reduced χ² > 4); a rejected fit (too few runs) has no line.
         law = f.law(e)
-        if law is not None:  # fitted lines only where the law holds
-            xs = np.linspace(0, max(I) * 1.05, 20)
-            if "holds" in str(law.attrs["dilatancy_verdict"]):
-                a.plot(xs, law.attrs["nu_max"] - law.attrs["a"] * xs, lw=0.8, color=colour)
-            if "holds" in str(law.attrs["friction_verdict"]):
-                b.plot(xs, law.attrs["mu_min"] + law.attrs["b"] * xs, lw=0.8, color=colour)
-    a.set(xlabel="I", ylabel="ν", title="(a) dilatancy law")
-    b.set(xlabel="I", ylabel="μ*", title="(b) friction law", yscale="log")
-    a.legend(fontsize=6, ncol=2)
-    a.text(0.02, 0.02, "open: not homogeneous (left out of the fits); lines: laws that hold;\n"
-           "error bars smaller than the symbols where not seen", transform=a.transAxes, fontsize=6)
+        if law is None:
+            continue
+        xs = np.linspace(0, max(I) * 1.05, 20)
+        for ax, verdict, line in ((a, "dilatancy_verdict", lambda x: law.attrs["nu_max"] - law.attrs["a"] * x),
+                                  (b, "friction_verdict", lambda x: law.attrs["mu_min"] + law.attrs["b"] * x)):
+            text = str(law.attrs[verdict])
+            if "rejected" in text:
+                if ax is a:
+                    no_fit.append(f"η = {e:g}")
+                continue
+            holds = "holds" in text
+            ax.plot(xs, line(xs), lw=0.9 if holds else 0.6, ls="-" if holds else ":", color=colour)
+            ax.annotate(f"η={e:g}", (xs[-1], line(xs[-1])), fontsize=5, color=colour,
+                        xytext=(2, 0), textcoords="offset points", va="center")
+    a.set(xlabel="I (measured)", ylabel="ν", title="(a) dilatancy law ν = ν_max − a I")
+    b.set(xlabel="I (measured)", ylabel="μ*", title="(b) friction law μ* = μ*_min + b I", yscale="log")
+    for ax in (a, b):
+        ax.set_xlim(0, ax.get_xlim()[1] * 1.08)  # room for the lines' labels
+    handles, labels = a.get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, ncol=len(labels), loc="lower center", bbox_to_anchor=(0.5, 0.075),
+               handletextpad=0.2, columnspacing=0.8, frameon=False)
     # (c) the laws' intercepts; a rejected fit's value is drawn open (it is only a slope-intercept
     # of a line that misses its points), an absent one not at all.
     laws = f.laws()
@@ -149,11 +171,15 @@ def figure_2(f, runs, etas, inertials, out):
             c.errorbar([g.attrs["cohesion_number"] for g in sel], [g.attrs[key] for g in sel],
                        [g.attrs[key + "_error"] for g in sel], fmt="o", color=colour, capsize=2,
                        mfc=colour if holds else "none",
-                       label=f"{label} ({'law holds' if holds else 'law fails'})")
+                       label=f"{label} ({'law holds' if holds else 'law fails: reduced χ² > 4'})")
     eta_axis(c)
     c.set(ylabel="intercept of the law", title="(c) ν_max(η) and μ*_min(η)")
     c.legend(fontsize=7)
-    save(fig, out, "fig2")
+    caption = ("filled: steady homogeneous runs (the fits' points); open: left out of the fits. Lines: each η's "
+               "fit, solid where the law holds, dotted where it fails"
+               + (f"; no fit for {', '.join(no_fit)} (fewer than 3 steady homogeneous runs)" if no_fit else "")
+               + ".\n" + ERROR_BAR_NOTE + ".\n")
+    save(fig, out, "fig2", caption=caption, room=0.05)
 
 
 def curves_and_scales(runs, inertials, out, name, group, x, y, xlabel, ylabel, scale_label,
@@ -191,10 +217,13 @@ def curves_and_scales(runs, inertials, out, name, group, x, y, xlabel, ylabel, s
     a.set(xlabel=xlabel, ylabel=ylabel, title=f"(a) I = {reference:g}")
     eta_axis(b)
     b.set(ylabel=scale_label, title=f"(b) {title}")
-    b.text(0.02, 0.9, "×: fit rejected (not an exponential)", transform=b.transAxes, fontsize=7)
     a.legend(fontsize=7)
     b.legend(fontsize=7)
-    save(fig, out, name)
+    rejected = any(line.get_marker() == "x" for line in b.get_lines())
+    caption = ("(a) drawn where F > 0 on the log axis, each positive stretch on its own. "
+               if group == "correlation" else "") + ERROR_BAR_NOTE + (
+        "; ×: fit rejected (not an exponential), drawn at 0" if rejected else "") + "."
+    save(fig, out, name, caption=caption)
 
 
 def figure_5(runs, inertials, out):
@@ -223,7 +252,7 @@ def figure_5(runs, inertials, out):
         ax.set_title(title, fontsize=9)
     axes[0].legend(fontsize=7)
     axes[0].set_ylabel("clusters of contacts lasting ≥ 1 strain")
-    save(fig, out, "fig5")
+    save(fig, out, "fig5", caption=ERROR_BAR_NOTE + "; (d) a mean over the clusters' lifetimes, without error bars.")
 
 
 def figure_6(runs, etas, inertials, out):
