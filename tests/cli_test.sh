@@ -103,6 +103,21 @@ same = np.abs(p['position/value'][:] - q['position/value'][:]).max() < 1e-12 and
   (p['id'][:] == q['id'][:]).all() and (a['contacts/pair'][:] == b['contacts/pair'][:]).all() and \
   (a['contacts/normal_force'][:] == b['contacts/normal_force'][:]).all()
 sys.exit(0 if same and b['observables/stress/value'].shape[0] == p['position/value'].shape[0] else 1)"
+# Sheared through several wraps of the offset (LAMMPS's tilt flips): the strain from the tilt.
+"$sim" -N 200 --strain 3 --frame-every 0.1 -q -o sheared.h5
+"$analyze" export sheared.h5 -o sheared.dump
+check import-flips 0 "$analyze" import sheared.dump --pressure 1 --shear-rate 0.1 --diameter 1 --mass 1 -o sheared_back.h5
+expect import-flips-strain /usr/bin/python3 -c "
+import h5py, numpy as np, sys
+a, b = h5py.File('sheared.h5'), h5py.File('sheared_back.h5')
+want = a['particles/disks/box/strain/value'][:]
+got = b['particles/disks/box/strain/value'][:]
+delta = a['particles/disks/box/edges/value'][:, 1, 0]
+L = a['particles/disks/box/edges/value'][0, 0, 0]
+wraps = int(np.sum(np.abs(np.diff(delta)) > L / 2))
+error = np.abs((got - got[0]) - (want - want[0])).max()
+print('offset wraps', wraps, 'largest strain difference', error)
+sys.exit(0 if wraps >= 3 and error < 1e-3 * want[-1] else 1)"
 check import-no-pressure 2 "$analyze" import dump.lammps --shear-rate 0.1 -o never.h5
 check import-contacts-empty 1 "$analyze" import dump.lammps --pressure 1 --shear-rate 0.1 -o never.h5 \
   --contacts /dev/null
