@@ -11,6 +11,16 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 OUT=$work "$root/data/engines/run.sh" "$1" "$work/runs" 600 10 >"$work/table.md" || exit 1
 cat "$work/table.md"
+# Every subcommand takes the imported run.
+analyze=$1/gs-analyze
+run=$work/runs/lammps.h5
+for command in "info $run" "cat $run --frames -3: -o $work/part.gs" \
+    "export $run --frames -2: -o $work/run.dump --contacts $work/run.local" "rheology $run" \
+    "laws $work/runs/lammps.rheology.json $work/runs/gs-sim.rheology.json" "tessellate $run -o $work/tess.gs" \
+    "correlate $run --method grains" "persistence $run" "clusters $run" "profile $run"; do
+  $analyze $command >/dev/null 2>"$work/err.txt" || { echo "FAIL gs-analyze $command"; cat "$work/err.txt"; exit 1; }
+done
+echo "every subcommand ran on the imported LAMMPS run"
 /usr/bin/python3 - "$work/two_engines.json" <<'PY'
 import json, math, sys
 r = json.load(open(sys.argv[1]))

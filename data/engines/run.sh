@@ -45,4 +45,4 @@ for engine in gs-sim lammps; do
   [ -e "$engine.persistence.json" ] || "$analyze" persistence "$engine.h5" --max-lag 40 --json \
     >"$engine.persistence.json"
 done
-/usr/bin/python3 "$root/python/granshear" engines "$work" "$out"
+/usr/bin/python3 "$root/python/granshear" engines "$work" "$out" | tee "$out/table.md"
