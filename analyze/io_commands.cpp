@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "error.hpp"
 #include "json.hpp"
+#include "lammps_import.hpp"
 #include "options.hpp"
 #include "stream.hpp"
 #include "trajectory.hpp"
@@ -357,6 +358,49 @@ int export_frames(int argc, char** argv) {
     if (!contact_file) throw InputError("cannot write " + contacts + ": " + std::strerror(errno));
   }
   report_tail(*reader);
+  return exit_ok;
+}
+
+int import_run(int argc, char** argv) {
+  po::options_description options("options");
+  LammpsImport o;
+  options.add_options()("input", po::value(&o.input)->required(), "LAMMPS text dump (dump atom or custom)")(
+      "output,o", po::value(&o.output)->required(), "trajectory to write (*.h5: archive; else a stream)")(
+      "contacts", po::value(&o.contacts), "LAMMPS dump local of the contacts, at the same steps")(
+      "pressure", po::value(&o.pressure)->required(), "imposed pressure sigma_yy, in the dump's units (force/length)")(
+      "shear-rate", po::value(&o.shear_rate)->required(), "imposed shear rate, in the dump's units (1/time)")(
+      "cohesion-number", po::value(&o.cohesion_number), "the run's cohesion number eta (default 0)")(
+      "density", po::value(&o.density), "mass per area when the dump has no mass column (m = density pi r^2)")(
+      "timestep", po::value(&o.timestep), "time per step, when the dump has no ITEM: TIME")(
+      "diameter", po::value(&o.diameter), "unit of length (default: the first snapshot's mean diameter)")(
+      "mass", po::value(&o.mass), "unit of mass (default: the first snapshot's mean mass)")(
+      "contact-columns", po::value(&o.contact_columns),
+      "the contact dump's columns by role, e.g. id1=c_p[1],id2=c_p[2],fx=c_f[1]+c_t[1],fy=c_f[2]+c_t[2] "
+      "(roles: id1 id2, fn ft or fx fy = force on id1 from id2, overlap)");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv,
+             "gs-analyze import DUMP [--contacts LOCAL] --pressure P --shear-rate RATE -o RUN\n\n"
+             "Imports a LAMMPS run (a 2D dump with id, x y or xs ys, vx vy, radius or diameter, and\n"
+             "optionally mass, omegaz; its dump local of contacts) into a trajectory in reduced units\n"
+             "(d = m = P = 1), with the observables recomputed from the contacts, so that every\n"
+             "analysis runs on it (docs/trajectory-format.md, \"Importing a LAMMPS run\").",
+             options, positional, vm))
+    return exit_ok;
+  std::string command;
+  for (int k = 0; k < argc; ++k) command += (k ? " " : "gs-analyze ") + std::string(argv[k]);
+  const ImportSummary s = import_lammps(o, command);
+  const ImportUnits& u = s.units;
+  std::cout << "imported " << s.snapshots << " snapshots of " << s.grains << " grains from " << o.input
+            << (o.contacts.empty() ? std::string(" (no contacts: frames only; rheology needs --contacts)")
+                                   : " and " + o.contacts)
+            << " into " << o.output << "\nunits: d = " << show(u.length) << ", m = " << show(u.mass)
+            << ", sqrt(m/P) = " << show(u.time) << "; I = " << show(s.inertial_number) << "\n";
+  if (std::abs(s.measured_inertial_number / s.inertial_number - 1.0) > 0.01)
+    std::cerr << "gs-analyze: warning: " << o.input << ": the tilt gives a mean shear rate of "
+              << brief(s.measured_inertial_number / u.time) << ", not the " << show(o.shear_rate)
+              << " of --shear-rate\n";
   return exit_ok;
 }
 

@@ -1,6 +1,6 @@
 add_library(gs_analysis STATIC
   analyze/io_commands.cpp
-  analyze/import_command.cpp
+  analyze/lammps_import.cpp
   analyze/lammps_dump.cpp
   analyze/frame_observables.cpp
   analyze/tessellation.cpp

@@ -1,33 +1,22 @@
-// gs-analyze import: a LAMMPS text dump (and optionally a dump local of its contacts) into a
-// trajectory in reduced units, so that every analysis runs on another engine's run.
-// The map from LAMMPS's columns to ours: docs/trajectory-format.md, "Importing a LAMMPS run".
+#include "lammps_import.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <numbers>
 #include <numeric>
 #include <optional>
 #include <sstream>
 #include <unordered_map>
 
-#include "cli.hpp"
-#include "commands.hpp"
 #include "error.hpp"
 #include "frame_observables.hpp"
 #include "lammps_dump.hpp"
-#include "options.hpp"
 #include "trajectory.hpp"
 #include "version.hpp"
 
 namespace gs::analyze {
 
 namespace {
-
-/// The dump's unit of length, mass and time per reduced unit (docs/notation.md): d, m and
-/// √(m/P) (in 2D a pressure is a force per length).
-struct Units {
-  double length = NAN, mass = NAN, time = NAN;
-};
 
 /// Where the per-atom quantities are in an atom dump's columns (-1: absent).
 struct AtomColumns {
@@ -134,16 +123,10 @@ double sum_of(const DumpSnapshot& s, std::size_t row, const std::vector<int>& co
   return v;
 }
 
-struct ImportOptions {
-  std::string input, contacts, output, contact_columns;
-  double pressure = NAN, shear_rate = NAN, cohesion_number = 0.0, density = NAN, timestep = NAN,
-         diameter = NAN, mass = NAN;
-};
-
 /// Builds frames from the snapshots of one dump (and its contact dump) in the order they come.
 class Importer {
  public:
-  Importer(const ImportOptions& o, LammpsDumpReader& atoms) : m_o(o), m_atoms(atoms) {}
+  Importer(const LammpsImport& o, LammpsDumpReader& atoms) : m_o(o), m_atoms(atoms) {}
 
   /// Fixes the units and the column map from the first snapshot.
   void start(const DumpSnapshot& s) {
@@ -165,91 +148,20 @@ class Importer {
     m_length = s.xhi - s.xlo;
   }
 
-  const Units& units() const { return m_units; }
+  const ImportUnits& units() const { return m_units; }
   /// γ̇ in reduced units: the inertial number I = γ̇ √(m/P).
   double reduced_shear_rate() const { return m_o.shear_rate * m_units.time; }
 
+  /// The frame of a snapshot: its clock and cell, then its atoms sorted by id.
   Frame frame(const DumpSnapshot& s) {
     const std::string where = m_atoms.where(s);
-    const AtomColumns& c = *m_columns;
-    const double l = m_units.length;
-    if (std::abs((s.xhi - s.xlo) - m_length) > 1e-9 * m_length)
-      throw InputError(where + ": the cell length changed from " + show(m_length) + " to " + show(s.xhi - s.xlo) +
-                       " (a Lees-Edwards cell keeps L; only H follows the pressure)");
-    Frame f;
-    f.step = s.step;
-    if (std::isfinite(s.time))
-      f.time = s.time / m_units.time;
-    else if (std::isfinite(m_o.timestep))
-      f.time = static_cast<double>(s.step) * m_o.timestep / m_units.time;
-    else
-      throw InputError(where + ": no ITEM: TIME (dump_modify time yes); give --timestep");
-    const double height = s.yhi - s.ylo;
-    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt, counted from the first snapshot: LAMMPS flips
-    // the tilt by ±L when it passes L/2, so a change between snapshots is taken as the nearest
-    // of its lattice-equivalents (a snapshot at least every L/2 of tilt).
-    if (m_snapshots > 0) {
-      double change = s.xy - m_tilt;
-      change -= m_length * std::round(change / m_length);
-      m_strain += change / (0.5 * (height + m_height));
-    }
-    m_tilt = s.xy;
-    m_height = height;
-    f.strain = m_strain;
-    f.box = Box(m_length / l, height / l, s.xy / l);
-    const double rate = reduced_shear_rate(), velocity = l / m_units.time;
-
-    std::vector<std::size_t> order(s.rows);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.at(a, c.id) < s.at(b, c.id); });
-    f.position.resize(s.rows);
-    f.velocity.resize(s.rows);
-    f.angular_velocity.resize(s.rows);
-    f.radius.resize(s.rows);
-    f.mass.resize(s.rows);
-    f.id.resize(s.rows);
-    if (c.nu >= 0) f.local_solid_fraction.resize(s.rows);
-    for (std::size_t k = 0; k < s.rows; ++k) {
-      const std::size_t r = order[k];
-      const double id = s.at(r, c.id);
-      if (!(id >= 1) || id != std::floor(id) || id > 9.0e15)
-        throw InputError(where + ": atom id " + show(id) + " is not a positive integer");
-      if (k > 0 && f.id[k - 1] == static_cast<std::int64_t>(id) - 1)
-        throw InputError(where + ": atom id " + show(id) + " appears twice");
-      f.id[k] = static_cast<std::int64_t>(id) - 1;  // ours count from 0 (export adds the 1 back)
-      const std::string atom = where + ": atom id " + show(id);
-      Vec2 p = c.scaled ? Vec2{s.at(r, c.x) * (s.xhi - s.xlo) + s.at(r, c.y) * s.xy, s.at(r, c.y) * height}
-                        : Vec2{s.at(r, c.x) - s.xlo, s.at(r, c.y) - s.ylo};
-      p = p * (1.0 / l);
-      if (!is_finite(p)) throw InputError(atom + ": position is not finite");
-      Vec2 v{s.at(r, c.vx) / velocity, s.at(r, c.vy) / velocity};
-      v.x -= f.box.wrap(p).y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
-      f.position[k] = p;
-      f.velocity[k] = v;
-      f.angular_velocity[k] = c.omega >= 0 ? s.at(r, c.omega) * m_units.time : 0.0;
-      const double radius = c.diameter ? 0.5 * s.at(r, c.size) : s.at(r, c.size);
-      f.radius[k] = radius / l;
-      f.mass[k] = grain_mass(s, r, radius, atom) / m_units.mass;
-      if (c.nu >= 0) f.local_solid_fraction[k] = s.at(r, c.nu);
-      if (c.z >= 0 && std::abs(s.at(r, c.z) - s.at(order[0], c.z)) > 1e-6 * l)
-        throw InputError(atom + ": z = " + show(s.at(r, c.z)) + " where the first atom has " +
-                         show(s.at(order[0], c.z)) + ": not a 2D dump");
-    }
+    Frame f = clock_and_cell(s, where);
+    read_atoms(s, where, f);
     if (m_snapshots == 0) {
       m_ids = f.id;
       m_radius = f.radius;
     } else {
-      if (f.size() != m_ids.size())
-        throw InputError(where + ": " + std::to_string(f.size()) + " atoms where the first snapshot has " +
-                         std::to_string(m_ids.size()));
-      for (std::size_t k = 0; k < f.size(); ++k) {
-        if (f.id[k] != m_ids[k])
-          throw InputError(where + ": atom id " + std::to_string(f.id[k] + 1) +
-                           " is not among the first snapshot's (atoms must stay the same)");
-        if (std::abs(f.radius[k] - m_radius[k]) > 1e-12 * m_radius[k])
-          throw InputError(where + ": atom id " + std::to_string(f.id[k] + 1) + ": radius changed from " +
-                           show(m_radius[k] * l) + " to " + show(f.radius[k] * l));
-      }
+      same_atoms(f, where);
     }
     ++m_snapshots;
     return f;
@@ -312,6 +224,96 @@ class Importer {
   double strain() const { return m_strain; }
 
  private:
+  Frame clock_and_cell(const DumpSnapshot& s, const std::string& where) {
+    if (std::abs((s.xhi - s.xlo) - m_length) > 1e-9 * m_length)
+      throw InputError(where + ": the cell length changed from " + show(m_length) + " to " + show(s.xhi - s.xlo) +
+                       " (a Lees-Edwards cell keeps L; only H follows the pressure)");
+    Frame f;
+    f.step = s.step;
+    if (std::isfinite(s.time))
+      f.time = s.time / m_units.time;
+    else if (std::isfinite(m_o.timestep))
+      f.time = static_cast<double>(s.step) * m_o.timestep / m_units.time;
+    else
+      throw InputError(where + ": no ITEM: TIME (dump_modify time yes); give --timestep");
+    const double height = s.yhi - s.ylo;
+    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt, counted from the first snapshot: LAMMPS flips
+    // the tilt by ±L when it passes L/2, so a change between snapshots is taken as the nearest
+    // of its lattice-equivalents (a snapshot at least every L/2 of tilt).
+    if (m_snapshots > 0) {
+      double change = s.xy - m_tilt;
+      change -= m_length * std::round(change / m_length);
+      m_strain += change / (0.5 * (height + m_height));
+    }
+    m_tilt = s.xy;
+    m_height = height;
+    f.strain = m_strain;
+    const double l = m_units.length;
+    f.box = Box(m_length / l, height / l, s.xy / l);
+    return f;
+  }
+
+  /// The atoms in id order, in reduced units, wrapped into the cell.
+  void read_atoms(const DumpSnapshot& s, const std::string& where, Frame& f) const {
+    const AtomColumns& c = *m_columns;
+    const double l = m_units.length, rate = reduced_shear_rate(), velocity = l / m_units.time;
+    for (std::size_t r = 0; r < s.rows; ++r) {  // before sorting by them
+      const double id = s.at(r, c.id);
+      if (!(id >= 1) || id != std::floor(id) || id > 9.0e15)
+        throw InputError(where + ": atom id " + show(id) + " is not a positive integer");
+    }
+    std::vector<std::size_t> order(s.rows);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.at(a, c.id) < s.at(b, c.id); });
+    f.position.resize(s.rows);
+    f.velocity.resize(s.rows);
+    f.angular_velocity.resize(s.rows);
+    f.radius.resize(s.rows);
+    f.mass.resize(s.rows);
+    f.id.resize(s.rows);
+    if (c.nu >= 0) f.local_solid_fraction.resize(s.rows);
+    const double height = s.yhi - s.ylo;
+    for (std::size_t k = 0; k < s.rows; ++k) {
+      const std::size_t r = order[k];
+      const double id = s.at(r, c.id);
+      if (k > 0 && f.id[k - 1] == static_cast<std::int64_t>(id) - 1)
+        throw InputError(where + ": atom id " + show(id) + " appears twice");
+      f.id[k] = static_cast<std::int64_t>(id) - 1;  // ours count from 0 (export adds the 1 back)
+      const std::string atom = where + ": atom id " + show(id);
+      Vec2 p = c.scaled ? Vec2{s.at(r, c.x) * (s.xhi - s.xlo) + s.at(r, c.y) * s.xy, s.at(r, c.y) * height}
+                        : Vec2{s.at(r, c.x) - s.xlo, s.at(r, c.y) - s.ylo};
+      p = p * (1.0 / l);
+      if (!is_finite(p)) throw InputError(atom + ": position is not finite");
+      Vec2 v{s.at(r, c.vx) / velocity, s.at(r, c.vy) / velocity};
+      v.x -= f.box.wrap(p).y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
+      f.position[k] = p;
+      f.velocity[k] = v;
+      f.angular_velocity[k] = c.omega >= 0 ? s.at(r, c.omega) * m_units.time : 0.0;
+      const double radius = c.diameter ? 0.5 * s.at(r, c.size) : s.at(r, c.size);
+      f.radius[k] = radius / l;
+      f.mass[k] = grain_mass(s, r, radius, atom) / m_units.mass;
+      if (c.nu >= 0) f.local_solid_fraction[k] = s.at(r, c.nu);
+      if (c.z >= 0 && std::abs(s.at(r, c.z) - s.at(order[0], c.z)) > 1e-6 * l)
+        throw InputError(atom + ": z = " + show(s.at(r, c.z)) + " where the first atom has " +
+                         show(s.at(order[0], c.z)) + ": not a 2D dump");
+    }
+  }
+
+  /// A later snapshot holds the first one's atoms with their radii.
+  void same_atoms(const Frame& f, const std::string& where) const {
+    if (f.size() != m_ids.size())
+      throw InputError(where + ": " + std::to_string(f.size()) + " atoms where the first snapshot has " +
+                       std::to_string(m_ids.size()));
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      if (f.id[k] != m_ids[k])
+        throw InputError(where + ": atom id " + std::to_string(f.id[k] + 1) +
+                         " is not among the first snapshot's (atoms must stay the same)");
+      if (std::abs(f.radius[k] - m_radius[k]) > 1e-12 * m_radius[k])
+        throw InputError(where + ": atom id " + std::to_string(f.id[k] + 1) + ": radius changed from " +
+                         show(m_radius[k] * m_units.length) + " to " + show(f.radius[k] * m_units.length));
+    }
+  }
+
   double grain_mass(const DumpSnapshot& s, std::size_t r, double radius, const std::string& where) const {
     if (m_columns->mass >= 0) {
       const double m = s.at(r, m_columns->mass);
@@ -323,11 +325,11 @@ class Importer {
     return m_o.density * std::numbers::pi * radius * radius;
   }
 
-  const ImportOptions& m_o;
+  const LammpsImport& m_o;
   LammpsDumpReader& m_atoms;
   std::optional<AtomColumns> m_columns;
   std::optional<ContactColumns> m_contact_columns;
-  Units m_units;
+  ImportUnits m_units;
   double m_length = NAN, m_tilt = 0.0, m_height = NAN, m_strain = 0.0;
   long m_snapshots = 0;
   std::vector<std::int64_t> m_ids;
@@ -343,40 +345,14 @@ std::string text(double v) {
 
 }  // namespace
 
-int import_run(int argc, char** argv) {
-  po::options_description options("options");
-  ImportOptions o;
-  options.add_options()("input", po::value(&o.input)->required(), "LAMMPS text dump (dump atom or custom)")(
-      "output,o", po::value(&o.output)->required(), "trajectory to write (*.h5: archive; else a stream)")(
-      "contacts", po::value(&o.contacts), "LAMMPS dump local of the contacts, at the same steps")(
-      "pressure", po::value(&o.pressure)->required(), "imposed pressure sigma_yy, in the dump's units (force/length)")(
-      "shear-rate", po::value(&o.shear_rate)->required(), "imposed shear rate, in the dump's units (1/time)")(
-      "cohesion-number", po::value(&o.cohesion_number), "the run's cohesion number eta (default 0)")(
-      "density", po::value(&o.density), "mass per area when the dump has no mass column (m = density pi r^2)")(
-      "timestep", po::value(&o.timestep), "time per step, when the dump has no ITEM: TIME")(
-      "diameter", po::value(&o.diameter), "unit of length (default: the first snapshot's mean diameter)")(
-      "mass", po::value(&o.mass), "unit of mass (default: the first snapshot's mean mass)")(
-      "contact-columns", po::value(&o.contact_columns),
-      "the contact dump's columns by role, e.g. id1=c_p[1],id2=c_p[2],fx=c_f[1]+c_t[1],fy=c_f[2]+c_t[2] "
-      "(roles: id1 id2, fn ft or fx fy = force on id1 from id2, overlap)");
-  po::positional_options_description positional;
-  positional.add("input", 1);
-  po::variables_map vm;
-  if (!parse(argc, argv,
-             "gs-analyze import DUMP [--contacts LOCAL] --pressure P --shear-rate RATE -o RUN\n\n"
-             "Imports a LAMMPS run (a 2D dump with id, x y or xs ys, vx vy, radius or diameter, and\n"
-             "optionally mass, omegaz; its dump local of contacts) into a trajectory in reduced units\n"
-             "(d = m = P = 1), with the observables recomputed from the contacts, so that every\n"
-             "analysis runs on it (docs/trajectory-format.md, \"Importing a LAMMPS run\").",
-             options, positional, vm))
-    return exit_ok;
+ImportSummary import_lammps(const LammpsImport& o, const std::string& command_line) {
   auto positive = [](double v, const char* name) {
     if (!(v > 0) || !std::isfinite(v)) throw UsageError(std::string("--") + name + " must be > 0; got " + show(v));
   };
   positive(o.pressure, "pressure");
   positive(o.shear_rate, "shear-rate");
   for (auto [v, name] : {std::pair{o.density, "density"}, {o.timestep, "timestep"}, {o.diameter, "diameter"}, {o.mass, "mass"}})
-    if (vm.count(name)) positive(v, name);
+    if (!std::isnan(v)) positive(v, name);
   if (!(o.cohesion_number >= 0) || !std::isfinite(o.cohesion_number))
     throw UsageError("--cohesion-number must be >= 0; got " + show(o.cohesion_number));
   refuse_overwriting(o.input, o.output);
@@ -390,14 +366,16 @@ int import_run(int argc, char** argv) {
   if (!atoms.next(snapshot)) throw InputError(o.input + ": no snapshot (not a LAMMPS text dump?)");
   Importer importer(o, atoms);
   importer.start(snapshot);
-  const Units& u = importer.units();
-  std::string command;
-  for (int k = 0; k < argc; ++k) command += (k ? " " : "gs-analyze ") + std::string(argv[k]);
+  ImportSummary summary;
+  summary.units = importer.units();
+  summary.grains = snapshot.rows;
+  summary.inertial_number = importer.reduced_shear_rate();
+  const ImportUnits& u = summary.units;
   const Parameters parameters = {
       {"version", granshear_version},
-      {"command_line", command},
+      {"command_line", command_line},
       {"grains", std::to_string(snapshot.rows)},
-      {"inertial_number", text(importer.reduced_shear_rate())},
+      {"inertial_number", text(summary.inertial_number)},
       {"cohesion_number", text(o.cohesion_number)},
       {"imported_from", o.input},
       {"imported_contacts", o.contacts.empty() ? "none" : o.contacts},
@@ -425,21 +403,15 @@ int import_run(int argc, char** argv) {
     if (std::isnan(first_time)) first_time = f.time, first_strain = f.strain;
     last_time = f.time;
     writer->write(f);
-    if (contacts) writer->write(frame_observables(f, importer.reduced_shear_rate()));
+    if (contacts) writer->write(frame_observables(f, summary.inertial_number));
   } while (atoms.next(snapshot));
   if (contacts && contacts->next(local))
     throw InputError(contacts->where(local) + ": past the atom dump's last snapshot");
   writer->close();
-  const double measured = (importer.strain() - first_strain) / (last_time - first_time);
-  std::cout << "imported " << importer.snapshots() << " snapshots of " << snapshot.rows << " grains from "
-            << o.input << (contacts ? " and " + o.contacts : std::string(" (no contacts: frames only; rheology needs "
-                                                                            "--contacts)"))
-            << " into " << o.output << "\nunits: d = " << show(u.length) << ", m = " << show(u.mass)
-            << ", sqrt(m/P) = " << show(u.time) << "; I = " << show(importer.reduced_shear_rate()) << "\n";
-  if (importer.snapshots() > 1 && std::abs(measured / importer.reduced_shear_rate() - 1.0) > 0.01)
-    std::cerr << "gs-analyze: warning: " << o.input << ": the tilt gives a mean shear rate of "
-              << brief(measured / u.time) << ", not the " << show(o.shear_rate) << " of --shear-rate\n";
-  return exit_ok;
+  summary.snapshots = importer.snapshots();
+  if (summary.snapshots > 1)
+    summary.measured_inertial_number = (importer.strain() - first_strain) / (last_time - first_time);
+  return summary;
 }
 
 }  // namespace gs::analyze
