@@ -1,8 +1,9 @@
 #include "lammps_dump.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
-#include <sstream>
+#include <cstring>
 
 #include "error.hpp"
 
@@ -42,8 +43,10 @@ int DumpSnapshot::column(std::string_view name) const {
 }
 
 LammpsDumpReader::LammpsDumpReader(const std::string& path, std::string rows)
-    : m_path(path), m_rows(std::move(rows)), m_in(path) {
-  if (!m_in) throw InputError("cannot open " + path);
+    : m_path(path), m_rows(std::move(rows)), m_in(gzopen(path.c_str(), "rb")) {
+  if (!m_in) throw InputError("cannot open " + path + ": " + std::strerror(errno));
+  gzbuffer(m_in.get(), 1 << 17);
+  m_buffer.resize(1 << 12);
 }
 
 bool LammpsDumpReader::line(std::string& out) {
@@ -52,9 +55,24 @@ bool LammpsDumpReader::line(std::string& out) {
     m_has_pending = false;
     return true;
   }
-  if (!std::getline(m_in, out)) {
-    if (m_in.bad()) fail("read error");
-    return false;
+  // A line longer than the buffer comes in pieces; a NUL byte ends a piece early (not text).
+  out.clear();
+  for (;;) {
+    if (!gzgets(m_in.get(), m_buffer.data(), static_cast<int>(m_buffer.size()))) {
+      int code = 0;
+      const char* message = gzerror(m_in.get(), &code);
+      if (code != Z_OK && code != Z_BUF_ERROR) fail(std::string("read error: ") + message);
+      if (out.empty()) return false;
+      break;
+    }
+    const std::size_t n = std::strlen(m_buffer.data());
+    out.append(m_buffer.data(), n);
+    if (n > 0 && m_buffer[n - 1] == '\n') {
+      out.pop_back();
+      break;
+    }
+    if (n + 1 < m_buffer.size() && !gzeof(m_in.get())) fail("a NUL byte: not a text dump");
+    if (out.size() > (std::size_t(1) << 24)) fail("a line longer than 16 MB: not a text dump");
   }
   ++m_line;
   if (!out.empty() && out.back() == '\r') out.pop_back();

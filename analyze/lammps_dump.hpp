@@ -1,9 +1,11 @@
 // Reading LAMMPS text dumps (dump atom/custom and dump local), one snapshot at a time.
 #pragma once
 
+#include <zlib.h>
+
 #include <cmath>
 #include <cstdint>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,9 +32,10 @@ struct DumpSnapshot {
   double at(std::size_t row, int column) const { return values[row * columns.size() + column]; }
 };
 
-/// Reads a dump of per-atom rows ("ATOMS") or of local rows ("ENTRIES") snapshot by snapshot.
-/// Anything malformed is an InputError naming the file, the snapshot (index and step), the line
-/// and the value; a dump that ends inside a snapshot is one too.
+/// Reads a dump of per-atom rows ("ATOMS") or of local rows ("ENTRIES") snapshot by snapshot,
+/// plain or gzip-compressed (LAMMPS's dump custom/gz; zlib reads both). Anything malformed is an
+/// InputError naming the file, the snapshot (index and step), the line and the value; a dump
+/// that ends inside a snapshot is one too.
 class LammpsDumpReader {
  public:
   /// `rows` is "ATOMS" or "ENTRIES": the item that counts and heads the rows.
@@ -48,8 +51,12 @@ class LammpsDumpReader {
  private:
   bool line(std::string& out);
   [[noreturn]] void fail(const std::string& what) const;
+  struct Close {
+    void operator()(gzFile f) const { gzclose(f); }
+  };
   std::string m_path, m_rows;
-  std::ifstream m_in;
+  std::unique_ptr<gzFile_s, Close> m_in;
+  std::string m_buffer;
   std::string m_pending;  ///< a line read ahead (the ITEM that starts the next snapshot)
   bool m_has_pending = false;
   long m_line = 0, m_count = 0;

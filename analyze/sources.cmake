@@ -17,7 +17,7 @@ add_library(gs_analysis STATIC
   analyze/structure_commands.cpp
 )
 target_include_directories(gs_analysis PUBLIC analyze)
-target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX
+target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX ZLIB::ZLIB
                       nlohmann_json::nlohmann_json)
 
 add_executable(gs_analyze analyze/main.cpp)

@@ -118,6 +118,15 @@ wraps = int(np.sum(np.abs(np.diff(delta)) > L / 2))
 error = np.abs((got - got[0]) - (want - want[0])).max()
 print('offset wraps', wraps, 'largest strain difference', error)
 sys.exit(0 if wraps >= 3 and error < 1e-3 * want[-1] else 1)"
+# A gzipped dump (LAMMPS's dump custom/gz) imports as the plain one.
+gzip -c dump.lammps >dump.lammps.gz
+gzip -c dump.local >dump.local.gz
+check import-gzip 0 "$analyze" import dump.lammps.gz --contacts dump.local.gz --pressure 1 --shear-rate 0.1 \
+  --diameter 1 --mass 1 -o imported_gz.h5
+expect import-gzip-same h5diff -q imported.h5 imported_gz.h5 /particles /particles
+expect import-gzip-same-contacts h5diff -q imported.h5 imported_gz.h5 /contacts /contacts
+head -c 3000 dump.lammps.gz >cut.lammps.gz
+check import-gzip-truncated 1 "$analyze" import cut.lammps.gz --pressure 1 --shear-rate 0.1 --mass 1 -o never.h5
 check import-no-pressure 2 "$analyze" import dump.lammps --shear-rate 0.1 -o never.h5
 check import-contacts-empty 1 "$analyze" import dump.lammps --pressure 1 --shear-rate 0.1 -o never.h5 \
   --contacts /dev/null
