@@ -57,12 +57,17 @@ bool LammpsDumpReader::line(std::string& out) {
   }
   // A line longer than the buffer comes in pieces; a NUL byte ends a piece early (not text).
   out.clear();
+  ++m_line;  // the line being read, for messages
   for (;;) {
     if (!gzgets(m_in.get(), m_buffer.data(), static_cast<int>(m_buffer.size()))) {
       int code = 0;
       const char* message = gzerror(m_in.get(), &code);
-      if (code != Z_OK && code != Z_BUF_ERROR) fail(std::string("read error: ") + message);
-      if (out.empty()) return false;
+      if (code == Z_BUF_ERROR) fail("the compressed file is truncated (" + std::string(message) + ")");
+      if (code != Z_OK) fail(std::string("read error: ") + message);
+      if (out.empty()) {
+        --m_line;
+        return false;
+      }
       break;
     }
     const std::size_t n = std::strlen(m_buffer.data());
@@ -74,7 +79,6 @@ bool LammpsDumpReader::line(std::string& out) {
     if (n + 1 < m_buffer.size() && !gzeof(m_in.get())) fail("a NUL byte: not a text dump");
     if (out.size() > (std::size_t(1) << 24)) fail("a line longer than 16 MB: not a text dump");
   }
-  ++m_line;
   if (!out.empty() && out.back() == '\r') out.pop_back();
   return true;
 }

@@ -127,6 +127,7 @@ expect import-gzip-same h5diff -q imported.h5 imported_gz.h5 /particles /particl
 expect import-gzip-same-contacts h5diff -q imported.h5 imported_gz.h5 /contacts /contacts
 head -c 3000 dump.lammps.gz >cut.lammps.gz
 check import-gzip-truncated 1 "$analyze" import cut.lammps.gz --pressure 1 --shear-rate 0.1 --mass 1 -o never.h5
+expect import-gzip-truncated-says grep -q "the compressed file is truncated" err.txt
 check import-no-pressure 2 "$analyze" import dump.lammps --shear-rate 0.1 -o never.h5
 check import-contacts-empty 1 "$analyze" import dump.lammps --pressure 1 --shear-rate 0.1 -o never.h5 \
   --contacts /dev/null
