@@ -233,17 +233,19 @@ void lammps_box(std::ostream& out, const Box& box) {
       << "-0.5 0.5 0\n";
 }
 
-void lammps_header(std::ostream& out, const Frame& frame, const char* count, std::size_t n) {
-  out << "ITEM: TIME\n" << frame.time << "\nITEM: TIMESTEP\n" << frame.step << "\nITEM: NUMBER OF "
-      << count << "\n" << n << "\n";
+/// LAMMPS writes ITEM: TIME first (dump_modify time yes); readers that expect the 9-line header
+/// of a dump without it (MDAnalysis 2.4) want `time` false.
+void lammps_header(std::ostream& out, const Frame& frame, const char* count, std::size_t n, bool time) {
+  if (time) out << "ITEM: TIME\n" << frame.time << "\n";
+  out << "ITEM: TIMESTEP\n" << frame.step << "\nITEM: NUMBER OF " << count << "\n" << n << "\n";
   lammps_box(out, frame.box);
 }
 
 /// One frame as a LAMMPS dump custom snapshot: ids from 1 (LAMMPS refuses id 0), the local
 /// solid fraction when the frame was tessellated.
-void write_lammps(std::ostream& out, const Frame& frame) {
+void write_lammps(std::ostream& out, const Frame& frame, bool time) {
   const bool nu = !frame.local_solid_fraction.empty();
-  lammps_header(out, frame, "ATOMS", frame.size());
+  lammps_header(out, frame, "ATOMS", frame.size(), time);
   out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz" << (nu ? " local_solid_fraction\n" : "\n");
   for (std::size_t k = 0; k < frame.size(); ++k) {
     const Vec2 r = in_parallelogram(frame.box, frame.position[k]);
@@ -256,9 +258,9 @@ void write_lammps(std::ostream& out, const Frame& frame) {
 }
 
 /// The contacts as a LAMMPS dump local snapshot, grain ids as in write_lammps.
-void write_lammps_contacts(std::ostream& out, const Frame& frame) {
+void write_lammps_contacts(std::ostream& out, const Frame& frame, bool time) {
   const ContactList& c = frame.contacts;
-  lammps_header(out, frame, "ENTRIES", c.size());
+  lammps_header(out, frame, "ENTRIES", c.size(), time);
   out << "ITEM: ENTRIES index id1 id2 fn ft overlap\n";
   for (std::size_t k = 0; k < c.size(); ++k)
     out << k + 1 << " " << frame.id[c.i[k]] + 1 << " " << frame.id[c.j[k]] + 1 << " "
@@ -297,7 +299,8 @@ int export_frames(int argc, char** argv) {
       "output,o", po::value(&output), "file to write (default '-' = stdout)")(
       "format", po::value(&format), "lammps (dump custom) or xyz (extended XYZ, ASE's names)")(
       "contacts", po::value(&contacts), "also write contacts as a LAMMPS dump local to this file")(
-      "frames", po::value(&range), "frame range A:B (half-open; negative counts from the end)");
+      "frames", po::value(&range), "frame range A:B (half-open; negative counts from the end)")(
+      "no-time", "LAMMPS dump without ITEM: TIME, for readers that want the 9-line header (MDAnalysis 2.4)");
   po::positional_options_description positional;
   positional.add("input", 1);
   po::variables_map vm;
@@ -311,6 +314,7 @@ int export_frames(int argc, char** argv) {
     throw UsageError("--format must be lammps or xyz; got '" + format + "'");
   if (!contacts.empty() && format != "lammps")
     throw UsageError("--contacts needs --format lammps");
+  if (vm.count("no-time") && format != "lammps") throw UsageError("--no-time needs --format lammps");
   long first = 0, last = 0, stride = 1;
   select_frames(input, range, first, last, stride);
   if (stride != 1) throw UsageError("--frames of export takes A:B, no stride; got " + range);
@@ -344,8 +348,9 @@ int export_frames(int argc, char** argv) {
       write_xyz(out, *frame);
       continue;
     }
-    write_lammps(out, *frame);
-    if (!contacts.empty()) write_lammps_contacts(contact_file, *frame);
+    const bool time = !vm.count("no-time");
+    write_lammps(out, *frame, time);
+    if (!contacts.empty()) write_lammps_contacts(contact_file, *frame, time);
   }
   out.flush();
   if (!out) throw InputError("cannot write " + output + ": " + std::strerror(errno));

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Our exports read back by the readers their users have (docs/trajectory-format.md, "Exports"):
-# LAMMPS's read_dump (Debian's lmp) and ASE's extended XYZ reader (python3-ase); and a dump that
+# LAMMPS's read_dump (Debian's lmp), ASE's extended XYZ reader (python3-ase) and MDAnalysis's
+# LAMMPS dump reader (python3-mdanalysis, which wants the dump without ITEM: TIME); and a dump that
 # LAMMPS itself wrote, imported by gs-analyze import. Each part runs when its reader is
 # installed; with none, the test is skipped (exit 77).
 # Usage: exchange_test.sh GS_SIM GS_ANALYZE
@@ -9,7 +10,8 @@ sim=$1
 analyze=$2
 have_lammps=0; command -v lmp >/dev/null && have_lammps=1
 have_ase=0; /usr/bin/python3 -c "import ase.io" 2>/dev/null && have_ase=1
-[ $have_lammps -eq 0 ] && [ $have_ase -eq 0 ] && { echo "exchange: neither lmp nor ASE installed"; exit 77; }
+have_mda=0; /usr/bin/python3 -c "import MDAnalysis" 2>/dev/null && have_mda=1
+[ $((have_lammps + have_ase + have_mda)) -eq 0 ] && { echo "exchange: none of lmp, ASE, MDAnalysis installed"; exit 77; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -34,7 +36,7 @@ import sys
 import h5py
 import numpy as np
 
-def same_frame(frame, ids, position, velocity, cell, radius=None, mass=None, nu=None):
+def same_frame(frame, ids, position, velocity, cell, radius=None, mass=None, nu=None, tolerance=1e-9):
     with h5py.File("tess.h5") as f:
         d = f["particles/disks"]
         x, v = d["position/value"][frame], d["velocity/value"][frame]
@@ -44,15 +46,15 @@ def same_frame(frame, ids, position, velocity, cell, radius=None, mass=None, nu=
     order = np.argsort(ids)
     ids, position, velocity = ids[order], position[order], velocity[order]
     checks = {"ids from 1": np.array_equal(ids, our_ids + 1),
-              "cell": np.allclose(cell, [[L, 0], [delta, H]], rtol=0, atol=1e-9)}
+              "cell": np.allclose(cell, [[L, 0], [delta, H]], rtol=0, atol=tolerance)}
     # positions: equal up to a lattice vector a = (L, 0), b = (delta, H)
     dr = position[:, :2] - x
     rows = np.round(dr[:, 1] / H)
     dr[:, 0] -= rows * delta
     dr[:, 1] -= rows * H
     dr[:, 0] -= L * np.round(dr[:, 0] / L)
-    checks["positions"] = np.abs(dr).max() < 1e-9
-    checks["velocities"] = np.abs(velocity[:, :2] - v).max() < 1e-9
+    checks["positions"] = np.abs(dr).max() < tolerance
+    checks["velocities"] = np.abs(velocity[:, :2] - v).max() < tolerance
     if radius is not None:
         checks["radii"] = np.abs(radius[order] - r).max() < 1e-12
     if mass is not None:
@@ -118,6 +120,27 @@ for k, a in enumerate(frames):
                            radius=a.arrays['radius'], mass=a.get_masses(), nu=a.arrays['local_solid_fraction'])
     ok = ok and list(a.pbc) == [True, True, False] and abs(a.info['Time'] - time[k]) < 1e-9
     ok = ok and set(a.get_chemical_symbols()) == {'X'}
+sys.exit(0 if ok else 1)"
+fi
+
+if [ $have_mda -eq 1 ]; then
+  "$analyze" export tess.h5 --frames -3: --no-time -o mda.dump
+  expect mdanalysis-dump /usr/bin/python3 -W ignore -c "
+import sys, numpy as np, h5py, MDAnalysis as mda
+sys.path.insert(0, '.')
+from compare import same_frame
+with h5py.File('tess.h5') as f:
+    time = f['particles/disks/position/time'][-3:]
+    step = f['particles/disks/position/step'][-3:]
+# MDAnalysis takes a frame's time as frame x dt: right for evenly spaced frames (the last frame
+# of a run, at its final step, is not).
+u = mda.Universe('mda.dump', format='LAMMPSDUMP', dt=time[1] - time[0], time_offset=time[0])
+ok = len(u.trajectory) == 3
+for k, ts in enumerate(u.trajectory):
+    a, b = ts.triclinic_dimensions[0], ts.triclinic_dimensions[1]
+    ok = ok and same_frame(k - 3, u.atoms.ids, ts.positions.astype(float), ts.velocities.astype(float),
+                           [a[:2], b[:2]], tolerance=1e-4) and ts.data['step'] == step[k]
+    ok = ok and (k == 2 or abs(ts.time - time[k]) < 1e-9)
 sys.exit(0 if ok else 1)"
 fi
 
