@@ -17,9 +17,10 @@ namespace gs::fuzz {
 /// The bytes in a file of this process's own (removed again at its end).
 class MemoryFile {
  public:
-  MemoryFile(const void* data, std::size_t size) {
+  /// `suffix` tells two files of one input apart.
+  MemoryFile(const void* data, std::size_t size, const std::string& suffix = "") {
     const std::string directory = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : "/tmp";
-    m_path = directory + "/gs-fuzz-" + std::to_string(::getpid());
+    m_path = directory + "/gs-fuzz-" + std::to_string(::getpid()) + suffix;
     const int fd = ::open(m_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
     if (fd < 0) throw std::runtime_error("cannot create " + m_path);
     const auto* bytes = static_cast<const char*>(data);
