@@ -35,7 +35,9 @@ def main(argv=None):
 
 
     def correlate(source, *args):
-        out, seconds = run("correlate", source, "--json", *args)
+        # The frames are chosen here (cat --frames): all of them, not correlate's own
+        # steady-state start, which a block's few observables would move.
+        out, seconds = run("correlate", source, "--json", "--from-strain", "0", *args)
         result = json.loads(out)
         fit = result["correlation_length"]
         f1 = result["F"][min(range(len(result["R"])), key=lambda k: abs(result["R"][k] - 1.0))]
