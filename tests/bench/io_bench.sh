@@ -70,7 +70,7 @@ EOF
 read_s=$(seconds /usr/bin/python3 "$work/read_all.py" "$run")
 echo "h5py, every dataset whole: $read_s s, $(/usr/bin/python3 -c "print('%.0f' % ($raw / $read_s / 1e6))") MB/s of raw data"
 printf '%-40s %10s\n' command seconds
-for cmd in "info $run" "cat $run -o $work/copy.gs" "persistence $run" \
+for cmd in "info $run" "cat $run -o $work/copy.gs" "persistence $run --from-strain 0" \
            "tessellate $run -o $work/tess.h5 --threads 1" "tessellate $run -o $work/tess.h5 --threads 2"; do
   # shellcheck disable=SC2086
   printf '%-40s %10s\n' "${cmd//$work\//}" "$(seconds "$analyze" $cmd)"
@@ -79,7 +79,7 @@ done
 # independent work, the ceiling of any 2-thread speed-up in this sitting.
 pair() { "$@" & "$@"; wait; }
 printf '%-40s %8s %8s %8s %8s %8s\n' command 1-thread 2-thread speed-up 2-procs ceiling
-for cmd in "tessellate $run" "correlate $run" "clusters $run --from-strain 0"; do
+for cmd in "tessellate $run" "correlate $run --from-strain 0" "clusters $run --from-strain 0"; do
   one="" two="" both=""
   for _ in $(seq "$repeat"); do
     # shellcheck disable=SC2086

@@ -42,11 +42,11 @@ for n in "${sizes[@]}"; do
   d=$work/dense.gs
   timed info "$analyze" info "$d"
   timed "tessellate -o" "$analyze" tessellate "$d" -o "$work/dense-tess.h5"
-  timed "correlate (fft)" "$analyze" correlate "$d"
-  timed "correlate --method grains" "$analyze" correlate "$work/dense-tess.h5" --method grains
+  timed "correlate (fft)" "$analyze" correlate "$d" --from-strain 0
+  timed "correlate --method grains" "$analyze" correlate "$work/dense-tess.h5" --method grains --from-strain 0
   timed "clusters" "$analyze" clusters "$d" --from-strain 0
   timed "profile" "$analyze" profile "$d" --from-strain 0 --shear-rate 0.1
-  timed "persistence (prepared run)" "$analyze" persistence "$prep"
+  timed "persistence (prepared run)" "$analyze" persistence "$prep" --from-strain 0
   timed "rheology (prepared run)" "$analyze" rheology "$prep"
   rm -f "$work/scale.gs" "$work/dense.gs" "$work/dense-tess.h5"
 done
