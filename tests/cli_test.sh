@@ -103,6 +103,53 @@ same = np.abs(p['position/value'][:] - q['position/value'][:]).max() < 1e-12 and
   (p['id'][:] == q['id'][:]).all() and (a['contacts/pair'][:] == b['contacts/pair'][:]).all() and \
   (a['contacts/normal_force'][:] == b['contacts/normal_force'][:]).all()
 sys.exit(0 if same and b['observables/stress/value'].shape[0] == p['position/value'].shape[0] else 1)"
+# Units: the same run in other units (lengths x2, masses x3, P = 5, so time x sqrt(3/5)),
+# imported with those units, is the run again.
+/usr/bin/python3 - <<'PY'
+import math
+L, M, P = 2.0, 3.0, 5.0
+T = math.sqrt(M / P)
+scale = {"x": L, "y": L, "z": L, "radius": L, "mass": M, "vx": L / T, "vy": L / T, "vz": L / T,
+         "omegaz": 1 / T, "fn": P * L, "ft": P * L, "overlap": L}
+for name in ("dump.lammps", "dump.local"):
+    out, lines, k = [], open(name).read().split("\n"), 0
+    while k < len(lines):
+        line = lines[k]
+        out.append(line)
+        if line == "ITEM: TIME":
+            k += 1
+            out.append(repr(float(lines[k]) * T))
+        elif line.startswith("ITEM: BOX BOUNDS"):
+            for _ in range(3):
+                k += 1
+                a, b, t = map(float, lines[k].split())
+                out.append(f"{a * L!r} {b * L!r} {t * L!r}")
+        elif line.startswith("ITEM: ATOMS") or line.startswith("ITEM: ENTRIES"):
+            columns = line.split()[2:]
+            count = int(lines[k - 5]) if line.startswith("ITEM: ATOMS") else int(lines[k - 5])
+            for _ in range(count):
+                k += 1
+                values = lines[k].split()
+                out.append(" ".join(repr(float(v) * scale[c]) if c in scale else v for c, v in zip(columns, values)))
+        k += 1
+    open("units_" + name, "w").write("\n".join(out))
+PY
+check import-units 0 "$analyze" import units_dump.lammps --contacts units_dump.local --pressure 5 \
+  --shear-rate "$(/usr/bin/python3 -c 'import math; print(repr(0.1 / math.sqrt(3 / 5)))')" --diameter 2 --mass 3 \
+  -o imported_units.h5
+expect import-units-same /usr/bin/python3 -c "
+import h5py, numpy as np, sys
+a, b = h5py.File('imported.h5'), h5py.File('imported_units.h5')
+def close(path):
+    x, y = a[path][:], b[path][:]
+    return x.shape == y.shape and np.allclose(x, y, rtol=1e-12, atol=1e-12)
+ok = all(close(p) for p in ('particles/disks/position/value', 'particles/disks/velocity/value',
+    'particles/disks/angular_velocity/value', 'particles/disks/radius', 'particles/disks/mass',
+    'particles/disks/position/time', 'particles/disks/box/strain/value', 'contacts/normal_force',
+    'contacts/tangential_force', 'contacts/overlap', 'observables/stress/value',
+    'observables/kinetic_energy/value'))
+ok = ok and abs(float(b['parameters'].attrs['inertial_number']) - 0.1) < 1e-12
+sys.exit(0 if ok else 1)"
 # Sheared through several wraps of the offset (LAMMPS's tilt flips): the strain from the tilt.
 "$sim" -N 200 --strain 3 --frame-every 0.1 -q -o sheared.h5
 "$analyze" export sheared.h5 -o sheared.dump
