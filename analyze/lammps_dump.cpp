@@ -13,15 +13,20 @@ namespace {
 
 bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+/// The next blank-separated token of `rest` (empty at its end), which moves past it.
+std::string_view next_token(std::string_view& rest) {
+  std::size_t k = 0;
+  while (k < rest.size() && blank(rest[k])) ++k;
+  const std::size_t start = k;
+  while (k < rest.size() && !blank(rest[k])) ++k;
+  const std::string_view token = rest.substr(start, k - start);
+  rest.remove_prefix(k);
+  return token;
+}
+
 std::vector<std::string_view> split(std::string_view text) {
   std::vector<std::string_view> out;
-  std::size_t k = 0;
-  while (k < text.size()) {
-    while (k < text.size() && blank(text[k])) ++k;
-    const std::size_t start = k;
-    while (k < text.size() && !blank(text[k])) ++k;
-    if (k > start) out.push_back(text.substr(start, k - start));
-  }
+  for (std::string_view token = next_token(text); !token.empty(); token = next_token(text)) out.push_back(token);
   return out;
 }
 
@@ -177,14 +182,17 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
       for (std::size_t r = 0; r < out.rows; ++r) {
         if (!line(text))
           fail("the file ends after " + std::to_string(r) + " of " + std::to_string(count) + " rows");
-        const auto v = split(text);
-        if (v.size() != width)
-          fail("row " + std::to_string(r) + " has " + std::to_string(v.size()) + " values for " +
-               std::to_string(width) + " columns");
-        for (std::size_t c = 0; c < width; ++c)
-          if (!number(v[c], out.values[r * width + c]))
-            fail("row " + std::to_string(r) + ", column " + out.columns[c] + ": '" + std::string(v[c]) +
+        // Parsed in place, token by token: a row is the hot path of a large dump.
+        std::string_view rest(text);
+        for (std::size_t c = 0; c < width; ++c) {
+          const std::string_view token = next_token(rest);
+          if (token.empty() || (c + 1 == width && !next_token(rest).empty()))
+            fail("row " + std::to_string(r) + " has " + std::to_string(split(text).size()) + " values for " +
+                 std::to_string(width) + " columns");
+          if (!number(token, out.values[r * width + c]))
+            fail("row " + std::to_string(r) + ", column " + out.columns[c] + ": '" + std::string(token) +
                  "' is not a number");
+        }
       }
       ++m_count;
       return true;

@@ -160,6 +160,8 @@ class Importer {
     if (m_snapshots == 0) {
       m_ids = f.id;
       m_radius = f.radius;
+      m_index.reserve(f.size());  // later snapshots hold the same ids in the same order
+      for (std::size_t k = 0; k < f.size(); ++k) m_index[f.id[k] + 1] = static_cast<std::uint32_t>(k);
     } else {
       same_atoms(f, where);
     }
@@ -174,13 +176,10 @@ class Importer {
     if (s.step != f.step)
       throw InputError(where + ": step " + std::to_string(s.step) + " where the atom dump's snapshot has step " +
                        std::to_string(f.step) + " (the two dumps must share their steps)");
-    std::unordered_map<std::int64_t, std::uint32_t> index;
-    index.reserve(f.size());
-    for (std::size_t k = 0; k < f.size(); ++k) index[f.id[k] + 1] = static_cast<std::uint32_t>(k);
     auto find = [&](std::size_t row, int column) {
       const double id = s.at(row, column);
-      const auto it = index.find(static_cast<std::int64_t>(id));
-      if (id != std::floor(id) || it == index.end())
+      const auto it = m_index.find(static_cast<std::int64_t>(id));
+      if (id != std::floor(id) || it == m_index.end())
         throw InputError(where + ": entry " + std::to_string(row) + ": atom id " + show(id) +
                          " is not in the atom dump");
       return it->second;
@@ -279,11 +278,11 @@ class Importer {
       if (k > 0 && f.id[k - 1] == static_cast<std::int64_t>(id) - 1)
         throw InputError(where + ": atom id " + show(id) + " appears twice");
       f.id[k] = static_cast<std::int64_t>(id) - 1;  // ours count from 0 (export adds the 1 back)
-      const std::string atom = where + ": atom id " + show(id);
+      auto atom = [&] { return where + ": atom id " + show(id); };  // for messages only
       Vec2 p = c.scaled ? Vec2{s.at(r, c.x) * (s.xhi - s.xlo) + s.at(r, c.y) * s.xy, s.at(r, c.y) * height}
                         : Vec2{s.at(r, c.x) - s.xlo, s.at(r, c.y) - s.ylo};
       p = p * (1.0 / l);
-      if (!is_finite(p)) throw InputError(atom + ": position is not finite");
+      if (!is_finite(p)) throw InputError(atom() + ": position is not finite");
       Vec2 v{s.at(r, c.vx) / velocity, s.at(r, c.vy) / velocity};
       v.x -= f.box.wrap(p).y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
       f.position[k] = p;
@@ -291,10 +290,10 @@ class Importer {
       f.angular_velocity[k] = c.omega >= 0 ? s.at(r, c.omega) * m_units.time : 0.0;
       const double radius = c.diameter ? 0.5 * s.at(r, c.size) : s.at(r, c.size);
       f.radius[k] = radius / l;
-      f.mass[k] = grain_mass(s, r, radius, atom) / m_units.mass;
+      f.mass[k] = grain_mass(s, r, radius, where) / m_units.mass;
       if (c.nu >= 0) f.local_solid_fraction[k] = s.at(r, c.nu);
       if (c.z >= 0 && std::abs(s.at(r, c.z) - s.at(order[0], c.z)) > 1e-6 * l)
-        throw InputError(atom + ": z = " + show(s.at(r, c.z)) + " where the first atom has " +
+        throw InputError(atom() + ": z = " + show(s.at(r, c.z)) + " where the first atom has " +
                          show(s.at(order[0], c.z)) + ": not a 2D dump");
     }
   }
@@ -314,10 +313,12 @@ class Importer {
     }
   }
 
+  /// The mass of row r; `where` names the snapshot.
   double grain_mass(const DumpSnapshot& s, std::size_t r, double radius, const std::string& where) const {
     if (m_columns->mass >= 0) {
       const double m = s.at(r, m_columns->mass);
-      if (!(m > 0) || !std::isfinite(m)) throw InputError(where + ": mass " + show(m) + " is not > 0");
+      if (!(m > 0) || !std::isfinite(m))
+        throw InputError(where + ": atom id " + show(s.at(r, m_columns->id)) + ": mass " + show(m) + " is not > 0");
       return m;
     }
     if (!std::isfinite(m_o.density))
@@ -334,14 +335,8 @@ class Importer {
   long m_snapshots = 0;
   std::vector<std::int64_t> m_ids;
   std::vector<double> m_radius;
+  std::unordered_map<std::int64_t, std::uint32_t> m_index;  ///< LAMMPS id → index in the frame
 };
-
-std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -375,15 +370,15 @@ ImportSummary import_lammps(const LammpsImport& o, const std::string& command_li
       {"version", granshear_version},
       {"command_line", command_line},
       {"grains", std::to_string(snapshot.rows)},
-      {"inertial_number", text(summary.inertial_number)},
-      {"cohesion_number", text(o.cohesion_number)},
+      {"inertial_number", show(summary.inertial_number)},
+      {"cohesion_number", show(o.cohesion_number)},
       {"imported_from", o.input},
       {"imported_contacts", o.contacts.empty() ? "none" : o.contacts},
-      {"import_length_unit", text(u.length)},
-      {"import_mass_unit", text(u.mass)},
-      {"import_time_unit", text(u.time)},
-      {"import_pressure", text(o.pressure)},
-      {"import_shear_rate", text(o.shear_rate)},
+      {"import_length_unit", show(u.length)},
+      {"import_mass_unit", show(u.mass)},
+      {"import_time_unit", show(u.time)},
+      {"import_pressure", show(o.pressure)},
+      {"import_shear_rate", show(o.shear_rate)},
   };
   auto writer = open_writer(o.output, format_for(o.output), parameters);
   double first_time = NAN, last_time = NAN, first_strain = NAN;
