@@ -14,15 +14,15 @@ ENGINES = ("gs-sim", "lammps")
 
 
 def block_error(series):
-    """Standard error of the mean of a correlated series: the plateau of block averaging
-    (the largest over block sizes with at least 8 blocks)."""
+    """Standard error of the mean of a correlated series by blocking, as gs-analyze computes it
+    for its own series (analyze/statistics.hpp, Flyvbjerg & Petersen 1989): halve the series
+    into pair means while at least 8 remain, keep the largest error estimate. Here for LAMMPS's
+    thermo rows, which are in its log, not in a trajectory."""
     x = np.asarray(series, float)
-    best = x.std(ddof=1) / math.sqrt(len(x))
-    size = 2
-    while len(x) // size >= 8:
-        blocks = x[: len(x) // size * size].reshape(-1, size).mean(axis=1)
-        best = max(best, blocks.std(ddof=1) / math.sqrt(len(blocks)))
-        size *= 2
+    mean, best = x.mean(), 0.0
+    while len(x) >= 8:
+        best = max(best, math.sqrt(((x - mean) ** 2).sum() / (len(x) - 1) / len(x)))
+        x = 0.5 * (x[0:len(x) // 2 * 2:2] + x[1:len(x) // 2 * 2:2])
     return best
 
 
