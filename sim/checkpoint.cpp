@@ -17,10 +17,12 @@ namespace gs::sim {
 
 namespace {
 
-// Version 04: the content of 03 followed by a CRC-32 of everything before it, so that a damaged
-// checkpoint is an error rather than another run. (The arithmetic of the force pass changed in
-// 02 and 03.) Checkpoints of other versions are refused.
-constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '4'};
+// Version 05: the content of 04 with the contact stress's response to the cell's rate after the
+// kinetic σ_yy, which the pressure control reads (04 had a CRC-32 of everything before it after
+// 03's content, so that a damaged checkpoint is an error rather than another run; the
+// arithmetic of the force pass changed in 02 and 03, the pressure control's in 05). Checkpoints
+// of other versions are refused.
+constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '5'};
 
 /// Little-endian native values and length-prefixed vectors and strings.
 class Binary {
@@ -131,6 +133,7 @@ class CheckpointCodec {
     out.put(std::vector<double>(s.m_stress, s.m_stress + 4));
     out.put(std::vector<double>(s.m_contact_stress, s.m_contact_stress + 4));
     out.put(s.m_kinetic_before);
+    out.put(s.m_rate_gain);
     out.put(extra);
   }
 
@@ -167,6 +170,7 @@ class CheckpointCodec {
     in.get(stress);
     in.get(contact_stress);
     in.get(s.m_kinetic_before);
+    in.get(s.m_rate_gain);
     in.get(extra);
     if (pair_j.size() != pair_i.size() || pair_xi.size() != pair_i.size() || pair_h.size() != pair_i.size() ||
         stress.size() != 4 || contact_stress.size() != 4)
@@ -187,8 +191,9 @@ class CheckpointCodec {
         !std::isfinite(displacement_max))
       throw InputError(path + ": corrupt checkpoint (neighbour list or stress)");
     if (!std::isfinite(s.m_time) || !std::isfinite(s.m_strain) || !std::isfinite(s.m_height_rate) ||
-        s.m_step < 0 || !std::isfinite(s.m_kinetic_before))
-      throw InputError(path + ": corrupt checkpoint (clock)");
+        s.m_step < 0 || !std::isfinite(s.m_kinetic_before) || !(s.m_rate_gain >= 0) ||
+        !std::isfinite(s.m_rate_gain))
+      throw InputError(path + ": corrupt checkpoint (clock or stress)");
     if (static_cast<std::int64_t>(g.size()) != s.m_parameters.grains)
       throw InputError(path + ": corrupt checkpoint (number of grains)");
     auto forces = g.force;

@@ -67,6 +67,9 @@ class ContactLaw {
   struct Result {
     double normal_force;      ///< f_n, positive = repulsive
     double tangential_force;  ///< −k_t ξ: force on j along t = perp(n)
+    /// ∂f_n/∂(dh/dt): the dashpot's weighted g_n, or 0 where the dashpot is clipped (the
+    /// pressure control's response of the stress to the cell's rate, sim/cell_control.hpp).
+    double rate_response;
   };
 
   /// What the pair loop holds of the law: scalars and the pairs' constants, trivially copyable
@@ -88,10 +91,12 @@ class ContactLaw {
     Result evaluate(const PairConstants& pair, double h, double root_h, double dh_dt, double slip,
                     double dt, bool touching_before, double& xi) const {
       const double elastic = normal_stiffness * h;
-      const double weight = dashpot_weight(h, dh_dt, dt, touching_before);
+      const double dashpot = dashpot_weight(h, dh_dt, dt, touching_before) * pair.damping;
       Result r;
-      const double viscoelastic = std::max(elastic + weight * pair.damping * dh_dt, viscoelastic_floor);
+      const double unclipped = elastic + dashpot * dh_dt;
+      const double viscoelastic = std::max(unclipped, viscoelastic_floor);
       r.normal_force = viscoelastic - pair.cohesion * root_h;
+      r.rate_response = unclipped > viscoelastic_floor ? dashpot : 0.0;
       // Branch-free limit (sticking and sliding contacts mix at random in a dense flow):
       // |ξ| ≤ μ k_n h / k_t, or μ max(f_n, 0) / k_t.
       const double cap = std::max(0.0, friction_over_stiffness *
@@ -107,8 +112,10 @@ class ContactLaw {
     }
     /// Normal force on pair p that separated during the last step (gap = −h > 0): the dashpot
     /// impulse of the part of this step's window the contact still filled. Its spring is gone.
-    double opened_force(std::size_t p, double gap, double dh_dt, double dt) const {
-      return opened_weight(gap, dh_dt, dt) * constants[p].damping * dh_dt;
+    /// `rate_response` receives its ∂f_n/∂(dh/dt).
+    double opened_force(std::size_t p, double gap, double dh_dt, double dt, double& rate_response) const {
+      rate_response = opened_weight(gap, dh_dt, dt) * constants[p].damping;
+      return rate_response * dh_dt;
     }
   };
   Kernel kernel() const {

@@ -135,7 +135,7 @@ void ForcePass::run(NeighbourList& list, const GrainView* view, const ContactLaw
     std::fill(to_slot + list.block_slot[block], to_slot + list.block_slot[block + 1], Sum{});
     // Pass 2: the contact law on the active pairs, in pair order, each force added at once to
     // i and, within the block, to j. Stress summed in registers and stored once per block.
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0;
     for (std::size_t e = 0; e < count; ++e) {
       const Active& c = scratch.active[e];
       Pair& q = pair[c.p];
@@ -153,11 +153,11 @@ void ForcePass::run(NeighbourList& list, const GrainView* view, const ContactLaw
       // dt/2 would cost a first-order error in the restitution.
       const double dh_dt = -dot(b.velocity_end - a.velocity_end + frame_velocity, n_ij);
       Vec2 force;
-      double ft = 0.0;
+      double ft = 0.0, rate_response;
       if (!(scratch.metric[e].dist2 < reach * reach)) {
         // Opened during the last step: the spring is forgotten; not a contact for the output.
         q.xi = q.h = 0.0;
-        force = law.opened_force(c.p, dist - reach, dh_dt, dt) * n_ij;
+        force = law.opened_force(c.p, dist - reach, dh_dt, dt, rate_response) * n_ij;
       } else {
         const Vec2 t = perp(n_ij);
         const double h = reach - dist;
@@ -166,6 +166,7 @@ void ForcePass::run(NeighbourList& list, const GrainView* view, const ContactLaw
         const auto f = law.evaluate(c.p, h, scratch.roots[e].root_h, dh_dt, slip * dt, dt, q.h > 0, q.xi);
         force = f.normal_force * n_ij + f.tangential_force * t;
         ft = f.tangential_force;
+        rate_response = f.rate_response;
         (record ? out[c.p] : sink) = {f.normal_force, ft};
         q.h = h;
         if (!std::isfinite(f.normal_force) || !std::isfinite(f.tangential_force) ||
@@ -183,8 +184,11 @@ void ForcePass::run(NeighbourList& list, const GrainView* view, const ContactLaw
       to_j.ft += ft;
       s0 += force.x * dr.x; s1 += force.x * dr.y;
       s2 += force.y * dr.x; s3 += force.y * dr.y;
+      // dh/dt holds −(Ḣ/H) r_y n_y of the dilation: σ_yy's response to Ḣ/H (rate_gain_sum).
+      const double ny_ry = n_ij.y * dr.y;
+      s4 += rate_response * ny_ry * ny_ry;
     }
-    partial[block].sum = {s0, s1, s2, s3};
+    partial[block].sum = {s0, s1, s2, s3, s4};
   }
 }
 

@@ -29,9 +29,11 @@ class ForcePass {
     Vec2 force;
     double ft;
   };
-  /// A fixed block's stress sum, on a cache line of its own (written by its thread).
+  /// A fixed block's stress sum (xx, xy, yx, yy) and, for the contact part, the stress's
+  /// response to the cell's dilation rate (rate_gain), on a cache line of its own (written by
+  /// its thread).
   struct alignas(64) Partial {
-    std::array<double, 4> sum;
+    std::array<double, 5> sum;
   };
   /// Normal and tangential force of a contact at the last recorded evaluation.
   struct PairForce {
@@ -55,12 +57,17 @@ class ForcePass {
   /// pass reads them next.
   void fetch_inbound(const NeighbourList& list, std::size_t begin, std::size_t end) const;
 
-  /// Component c (xx, xy, yx, yy) of the blocks' contact stress sums, in block order, not yet
+  /// Component c (xx, xy, yx, yy; 4: the rate gain) of the blocks' contact sums, in block order, not yet
   /// divided by the area.
   double contact_sum(int c) const;
   /// Stress (total and contact part) from the block sums (contact, then kinetic), in block
   /// order, in a cell of `area`.
   void sum_stress(double* total, double* contact, double area) const;
+  /// −∂σ_yy/∂(Ḣ/H) of the contact stress at fixed positions and velocities, not yet divided by
+  /// the area: Σ ∂f_n/∂(dh/dt) (n_y r_y)² over the contacts, in block order (the dashpots'
+  /// instantaneous response to the cell's rate, which the pressure control must account for:
+  /// docs/model.md, "Pressure control").
+  double rate_gain_sum() const { return contact_sum(4); }
 
   /// Per grain, the sum within its block (then one spare sum per block, for the contributions
   /// that go to another block).

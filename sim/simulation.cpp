@@ -76,6 +76,7 @@ void Simulation::compute_forces() {
   grain_pass<Pass::totals>(0, blocks, m_box, true);
   if (diverged) m_forces.check_divergence(m_list, m_grains, m_step);
   m_forces.sum_stress(m_stress, m_contact_stress, m_box.area());
+  m_rate_gain = m_forces.rate_gain_sum() / m_box.area();
   m_kinetic_before = m_stress[3] - m_contact_stress[3];  // no step before: the same one
 }
 
@@ -112,7 +113,7 @@ void Simulation::advance(std::int64_t steps) {
 #pragma omp parallel num_threads(team.size())
   {
     Thread me{omp_get_thread_num(), m_step, rebuild, m_kinetic_before,
-              m_stress[3] - m_contact_stress[3], 0.0, m_box};
+              m_stress[3] - m_contact_stress[3], m_height_rate, m_box};
     run_thread(team, me, steps);
   }
   m_grains.sync_from_views();
@@ -145,7 +146,8 @@ void Simulation::run_thread(Team& team, Thread& me, std::int64_t steps) {
 bool Simulation::open_advance(Team& team, Thread& me) {
   bool opened = true;
   try {
-    me.box = m_control.next(m_box, m_contact_stress[3] + me.kinetic_before, me.start, me.height_rate);
+    me.box = m_control.next(m_box, m_contact_stress[3] + me.kinetic_before, m_rate_gain, me.start,
+                            me.height_rate);
   } catch (...) {
     team.keep(std::current_exception(), me.t);  // every thread computes the same box
     opened = false;
@@ -202,8 +204,9 @@ bool Simulation::close_step(Team& team, Thread& me, std::int64_t s, std::int64_t
   bool opened = s + 1 < steps;
   if (opened) {
     try {
-      me.box = m_control.next(m_box, m_forces.contact_sum(3) / m_box.area() + me.kinetic_last,
-                              me.start + s + 1, me.height_rate);
+      const double area = m_box.area();
+      me.box = m_control.next(m_box, m_forces.contact_sum(3) / area + me.kinetic_last,
+                              m_forces.rate_gain_sum() / area, me.start + s + 1, me.height_rate);
     } catch (...) {
       team.keep(std::current_exception(), t);
       opened = false;  // this step is still closed, then all threads stop
@@ -222,6 +225,7 @@ bool Simulation::close_step(Team& team, Thread& me, std::int64_t s, std::int64_t
   if (t == 0) {
     std::copy(total, total + 4, m_stress);
     std::copy(contact, contact + 4, m_contact_stress);
+    m_rate_gain = m_forces.rate_gain_sum() / area;
     m_kinetic_before = me.kinetic_before;
     finish_step();
   }

@@ -63,6 +63,14 @@ class Simulation {
 
   /// Holds the cell height fixed (no pressure control), for tests of the bare dynamics.
   void fix_height() { m_control.fix_height(); }
+  /// The pressure control's loop gain λ at the last step (CellControl::loop_gain): how strongly
+  /// the dashpots answer the cell's own rate; the explicit update diverges above 1.
+  double pressure_loop_gain() const { return m_control.loop_gain(m_box, m_rate_gain); }
+  /// dH/dt of the last step.
+  double height_rate() const { return m_height_rate; }
+  /// The explicit update of the height, which ignores the dashpots' response to the cell's
+  /// rate; only to measure the loop it leaves (tests/bench/pressure_loop.cpp).
+  void use_explicit_pressure_update() { m_control.set_rate_response(false); }
 
   /// Binary checkpoint of the complete dynamical state, so that a resumed run continues bit for
   /// bit. `extra` is opaque caller data (the journal size).
@@ -153,6 +161,8 @@ class Simulation {
   double m_height_rate = 0.0;  ///< dH/dt of the last step
   double m_stress[4] = {0, 0, 0, 0};
   double m_contact_stress[4] = {0, 0, 0, 0};
+  /// −∂σ_yy/∂(Ḣ/H) of the contact stress at the last step (ForcePass::rate_gain_sum / area).
+  double m_rate_gain = 0.0;
   /// Kinetic σ_yy of the step before the last: the pressure control adds the kinetic part of
   /// the step before to the contact part of the last step.
   double m_kinetic_before = 0.0;

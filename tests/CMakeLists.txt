@@ -66,10 +66,16 @@ add_executable(bench_io bench/bench_io.cpp)
 target_link_libraries(bench_io PRIVATE gs_analysis)
 add_executable(restitution_scan bench/restitution_scan.cpp)
 target_link_libraries(restitution_scan PRIVATE gs_engine)
+add_executable(pressure_loop bench/pressure_loop.cpp)
+target_link_libraries(pressure_loop PRIVATE gs_engine gs_analysis)
 find_package(Threads REQUIRED)
 add_executable(core_latency bench/core_latency.cpp)
 target_link_libraries(core_latency PRIVATE gs_warnings Threads::Threads)
 
+add_test(NAME pressure.variants COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pressure_control_test.sh
+         $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
+set_tests_properties(pressure.variants PROPERTIES LABELS integration TIMEOUT 900
+                     ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_test(NAME validate.pressure_control COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_pressure.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(validate.pressure_control PROPERTIES LABELS validate TIMEOUT 1800)

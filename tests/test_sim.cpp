@@ -474,3 +474,75 @@ TEST(ContactLaw, PairConstantsFollowTheReducedMassAndTheHarmonicDiameter) {
   EXPECT_NEAR(wall.damping, 2.0 * 0.3 * std::sqrt(1e4), 1e-9);
   EXPECT_NEAR(wall.cohesion, 2.0 * std::sqrt(2.0 * 2.0), 1e-9);
 }
+
+TEST(ContactLaw, RateResponseIsTheNormalForcesSlopeInTheRateAndZeroWhereClipped) {
+  // The pressure control's gain is built from ∂f_n/∂(dh/dt) (docs/model.md, "Pressure
+  // control"): the pair's g_n inside a contact, 0 where the no-pull variant clips the dashpot.
+  const auto law = ContactLaw(1e4, 5e3, 0.4, 0.1, 1.0).kernel();
+  const auto clipping = ContactLaw(1e4, 5e3, 0.4, 0.1, 1.0, {.dashpot_pull = false}).kernel();
+  const PairConstants pair{5.0, 100.0};
+  const double h = 1e-3, root = std::sqrt(h), dt = 1e-6, rate = 0.3, step = 1e-3;
+  for (const auto& kernel : {law, clipping}) {
+    double xi = 0.0;
+    const auto a = kernel.evaluate(pair, h, root, rate, 0.0, dt, true, xi);
+    const auto b = kernel.evaluate(pair, h, root, rate + step, 0.0, dt, true, xi);
+    EXPECT_NEAR(a.rate_response, 5.0, 1e-12);
+    EXPECT_NEAR((b.normal_force - a.normal_force) / step, a.rate_response, 1e-6);
+  }
+  double xi = 0.0;
+  const auto pulled = clipping.evaluate(pair, h, root, -10.0, 0.0, dt, true, xi);  // k_n h + g_n dh/dt < 0
+  const auto harder = clipping.evaluate(pair, h, root, -11.0, 0.0, dt, true, xi);
+  EXPECT_EQ(pulled.rate_response, 0.0);
+  EXPECT_EQ(harder.normal_force, pulled.normal_force);
+}
+
+TEST(CellControl, TheUpdateSolvesTheDashpotLoopThatTheExplicitOneFlips) {
+  // A contact stress that answers the cell's rate as σ_yy = σ_e − G Ḣ/H (the dashpots), with
+  // loop gain λ = G L/(g_P H) = 3. The explicit update Ḣ' = (σ_yy − P) L/g_P on last step's
+  // σ_yy multiplies any error by −λ each step; the control's update lands on the solution of
+  // Ḣ = (σ_e − G Ḣ/H − P) L/g_P, Ḣ = (σ_e − P) L/(g_P (1 + λ)), in one step.
+  const double L = 40.0, H = 40.0, g_P = 50.0, dt = 1e-3, sigma_e = 1.2;
+  const double G = 3.0 * g_P * H / L;
+  const Box box(L, H, 0.0);
+  const double solution = (sigma_e - 1.0) * L / (g_P * (1.0 + 3.0));
+  CellControl control(g_P, 0.0, dt), plain(g_P, 0.0, dt);
+  plain.set_rate_response(false);
+  EXPECT_DOUBLE_EQ(control.loop_gain(box, G), 3.0);
+  double rate = 0.0, explicit_rate = 0.0;
+  std::vector<double> errors;
+  for (int k = 0; k < 6; ++k) {
+    control.next(box, sigma_e - G * rate / H, G, k, rate);
+    EXPECT_NEAR(rate, solution, 1e-12 * std::abs(solution));
+    plain.next(box, sigma_e - G * explicit_rate / H, G, k, explicit_rate);
+    errors.push_back(explicit_rate - solution);
+  }
+  for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_NEAR(errors[k] / errors[k - 1], -3.0, 1e-9);
+  // Without contacts (G = 0) both are the plain law.
+  double a = 0.0, b = 0.0;
+  control.next(box, 1.5, 0.0, 0, a);
+  plain.next(box, 1.5, 0.0, 0, b);
+  EXPECT_EQ(a, 0.5 * L / g_P);
+  EXPECT_EQ(a, b);
+}
+
+TEST(Simulation, ThePressureLoopGainIsTheDashpotsResponseOfAHandBuiltContact) {
+  // Two grains at rest touching along y, overlap 0.01: σ_yy's dashpot part answers the
+  // dilation rate as −g_n (n_y r_y)² / (L H) Ḣ/H, so λ = g_n r_y² / (g_P H²); a pair along x
+  // does not answer it at all.
+  SimParameters p = quiet_parameters();
+  for (const bool along_y : {true, false}) {
+    Frame f;
+    f.box = Box(6.0, 6.0, 0.0);
+    const double r = 0.99;
+    f.position = along_y ? std::vector<Vec2>{{3.0, 2.5}, {3.0, 2.5 + r}} : std::vector<Vec2>{{2.5, 3.0}, {2.5 + r, 3.0}};
+    f.velocity = {{0.0, 0.0}, {0.0, 0.0}};
+    f.angular_velocity = {0.0, 0.0};
+    f.radius = {0.5, 0.5};
+    f.mass = {1.0, 1.0};
+    f.id = {0, 1};
+    Simulation s(p, f);
+    const double g_n = 2.0 * s.scales().damping_ratio * std::sqrt(0.5 * p.stiffness);
+    const double expected = along_y ? g_n * r * r / (p.pressure_damping * 36.0) : 0.0;
+    EXPECT_NEAR(s.pressure_loop_gain(), expected, 1e-12) << (along_y ? "along y" : "along x");
+  }
+}
