@@ -86,10 +86,11 @@ Rheology steady_rheology(const std::vector<Observables>& o, double inertial_numb
                 brief(r.pressure.error);
   } else if (r.pressure.error > 0.1) {
     // An oscillating cell height gives a mean near P with an error bar so wide that it cannot
-    // tell (g_P too small for the stiffness): not a controlled pressure either.
+    // tell (a barostat that flips from step to step: gs-sim before its update took in the
+    // dashpots, docs/model.md "Pressure control", or another engine's): not a controlled
+    // pressure either.
     r.verdict = "pressure not controlled: <sigma_yy> = " + brief(r.pressure.mean) + " ± " +
-                brief(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell; " +
-                "raise --pressure-damping)";
+                brief(r.pressure.error) + ", an error bar above 10 % of P (oscillating cell)";
   } else {
     r.steady = true;
     r.verdict = "steady";

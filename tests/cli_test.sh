@@ -200,9 +200,11 @@ expect import-wrote-nothing test ! -e never.h5
 "$sim" -N 300 --strain 6 --frame-every 0.1 -q -o dense.h5
 check rheology 0 "$analyze" rheology dense.h5 --json
 expect rheology-pressure grep -q '"sigma_yy"' out.txt
-# Pressure control failing (g_P far too small: the height oscillates) is a verdict, not a mean.
-"$sim" -N 300 --strain 6 --frame-every 1 --pressure-damping 5 -q -o wobbly.h5
-check rheology-oscillating 0 "$analyze" rheology wobbly.h5 --json
+# A pressure that is not P is a verdict, not a mean: with the height fixed (g_P = inf) the dilute
+# start never reaches it. (g_P = 5 used to make the explicit update oscillate; it holds P now,
+# docs/model.md, "Pressure control".)
+"$sim" -N 300 --strain 6 --frame-every 1 --pressure-damping inf -q -o wobbly.h5
+check rheology-fixed-height 0 "$analyze" rheology wobbly.h5 --json
 expect rheology-pressure-not-controlled grep -q '"verdict": "pressure not controlled' out.txt
 check tessellate 0 "$analyze" tessellate dense.h5 -o tess.h5 --json
 expect tessellate-hidden grep -q '"hidden_grains": 0' out.txt

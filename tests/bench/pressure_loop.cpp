@@ -26,6 +26,7 @@ struct Scene {
   double eta, friction, restitution, time_step, damping;
   const char* coulomb;
   bool pull;
+  double stiffness = 1e4, aspect = 1.0;
 };
 
 struct Sampled {
@@ -53,6 +54,8 @@ Sampled run(const Scene& scene, std::int64_t grains, double strain, bool explici
   p.pressure_damping = scene.damping;
   p.coulomb_limit = scene.coulomb;
   p.dashpot_pull = scene.pull;
+  p.stiffness = scene.stiffness;
+  p.aspect_ratio = scene.aspect;
   p.strain = strain;
   p.seed = 1;
   Simulation s(p);
@@ -119,6 +122,9 @@ int main(int argc, char** argv) {
       {"eta10_mu0_gP500", 10, 0.0, 0.1, 0.02, 500, "elastic", true},
       {"eta2_mu0", 2, 0.0, 0.1, 0.02, 50, "elastic", true},
       {"eta5_mu0", 5, 0.0, 0.1, 0.02, 50, "elastic", true},
+      {"eta2_k1e5", 2, 0.4, 0.1, 0.02, 50, "elastic", true, 1e5},
+      {"eta10_mu0_aspect4", 10, 0.0, 0.1, 0.02, 50, "elastic", true, 1e4, 4.0},
+      {"eta30_total", 30, 0.4, 0.1, 0.02, 50, "total", true},
   };
   std::vector<std::string> wanted(argv + std::min(argc, 3), argv + argc);
   std::printf("# N = %lld, I = 0.1, strain %g, samples every step over the second half\n",
