@@ -205,20 +205,52 @@ def main(argv=None):
         save(fig, "accuracy_stiffness")
 
     # --- pressure damping ----------------------------------------------------------------------
-    damping = []
-    for path in glob.glob(os.path.join(data, "pressure_damping_*.json")):
-        with open(path) as f:
-            damping.append((float(path.rsplit("_", 1)[1][:-5]), json.load(f)))
+    def damping_scan(folder):
+        scan = []
+        for path in glob.glob(os.path.join(folder, "pressure_damping_*.json")):
+            with open(path) as f:
+                scan.append((float(path.rsplit("_", 1)[1][:-5]), json.load(f)))
+        return sorted(scan, key=lambda entry: entry[0])
+
+    damping = damping_scan(data)
+    explicit = damping_scan(os.path.join(data, "explicit_update"))
+    loop = []  # tests/bench/pressure_loop's table: scene, update, lambda, ..., spread, ...
+    if os.path.exists(os.path.join(data, "pressure_loop.txt")):
+        with open(os.path.join(data, "pressure_loop.txt")) as f:
+            loop = [line.split() for line in f if line.strip() and not line.startswith("#")]
     if damping:
-        damping.sort()
-        fig, ax = plt.subplots(figsize=(3.4, 2.6))
-        ax.errorbar([g for g, _ in damping], [r["sigma_yy"]["mean"] for _, r in damping],
-                    yerr=[r["sigma_yy"]["error"] for _, r in damping], marker="o", capsize=2)
+        fig, axes = plt.subplots(1, 2 if loop else 1, figsize=(7.2 if loop else 3.6, 2.9), squeeze=False)
+        ax = axes[0][0]
+        for scan, label, marker in ((damping, "default update", "o"), (explicit, "explicit update", "s")):
+            if scan:
+                ax.errorbar([g for g, _ in scan], [r["sigma_yy"]["mean"] for _, r in scan],
+                            yerr=[r["sigma_yy"]["error"] for _, r in scan], marker=marker,
+                            capsize=2, label=label, fillstyle="none" if marker == "s" else "full")
         ax.axhline(1.0, color="grey", lw=0.5)
         ax.set_xscale("log")
         ax.set_xlabel("g_P / sqrt(m P)")
-        ax.set_ylabel("⟨σ_yy⟩ / P")
+        ax.set_ylabel("⟨σ_yy⟩ / P  (rheology)")
         ax.set_ylim(-2, 4.2)
+        ax.set_title("(a) η = 0, N = 1000, strain 15", fontsize=8)
+        ax.legend(fontsize=7, loc="upper right")
+        if loop:
+            ax = axes[0][1]
+            # Each scene at its own gain, the one the default update measures: the explicit
+            # update's own λ sits near 1 once its flip has opened contacts.
+            gain = {r[0]: float(r[2]) for r in loop if len(r) >= 6 and r[1] == "default"}
+            for update, marker in (("default", "o"), ("explicit", "s")):
+                rows = [r for r in loop if len(r) >= 6 and r[1] == update and r[0] in gain]
+                ax.scatter([gain[r[0]] for r in rows], [float(r[5]) for r in rows], marker=marker,
+                           label=f"{update} update", facecolors="none" if marker == "s" else None,
+                           edgecolors=None if marker == "o" else "C1", color="C0" if marker == "o" else None)
+            ax.axvline(1.0, color="grey", lw=0.5, ls="--")
+            ax.set_yscale("log")
+            ax.set_xscale("log")
+            ax.set_xlabel("loop gain λ = G L / (g_P H) of the scene")
+            ax.set_ylabel("spread of σ_yy / P, per step")
+            ax.set_title("(b) every scene of tests/bench/pressure_loop", fontsize=8)
+            ax.legend(fontsize=7, loc="upper left")
+        fig.tight_layout()
         save(fig, "accuracy_pressure")
 
     # --- correlation ---------------------------------------------------------------------------
