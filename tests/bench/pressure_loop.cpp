@@ -26,7 +26,7 @@ struct Scene {
   double eta, friction, restitution, time_step, damping;
   const char* coulomb;
   bool pull;
-  double stiffness = 1e4, aspect = 1.0;
+  double stiffness = 1e4, aspect = 1.0, inertial = 0.1;
 };
 
 struct Sampled {
@@ -46,7 +46,7 @@ double spread(const std::vector<double>& x) {
 Sampled run(const Scene& scene, std::int64_t grains, double strain, bool explicit_update) {
   SimParameters p;
   p.grains = grains;
-  p.inertial_number = 0.1;
+  p.inertial_number = scene.inertial;
   p.cohesion_number = scene.eta;
   p.friction = scene.friction;
   p.restitution = scene.restitution;
@@ -125,9 +125,13 @@ int main(int argc, char** argv) {
       {"eta2_k1e5", 2, 0.4, 0.1, 0.02, 50, "elastic", true, 1e5},
       {"eta10_mu0_aspect4", 10, 0.0, 0.1, 0.02, 50, "elastic", true, 1e4, 4.0},
       {"eta30_total", 30, 0.4, 0.1, 0.02, 50, "total", true},
+      {"eta30", 30, 0.4, 0.1, 0.02, 50, "elastic", true},
+      {"eta100", 100, 0.4, 0.1, 0.02, 50, "elastic", true},
+      {"eta20_I0.025", 20, 0.4, 0.1, 0.02, 50, "elastic", true, 1e4, 1.0, 0.025},
+      {"eta100_I0.025", 100, 0.4, 0.1, 0.02, 50, "elastic", true, 1e4, 1.0, 0.025},
   };
   std::vector<std::string> wanted(argv + std::min(argc, 3), argv + argc);
-  std::printf("# N = %lld, I = 0.1, strain %g, samples every step over the second half\n",
+  std::printf("# N = %lld, I = 0.1 unless the scene says, strain %g, samples every step over the second half\n",
               static_cast<long long>(grains), strain);
   std::printf("# scene update lambda sigma_yy error spread min max lag1(dH/dt) spread(G dH/dt/H)\n");
   for (const Scene& scene : scenes) {
