@@ -15,5 +15,6 @@ int correlate(int argc, char** argv);
 int persistence(int argc, char** argv);
 int clusters(int argc, char** argv);
 int profile(int argc, char** argv);
+int network(int argc, char** argv);
 
 }  // namespace gs::analyze

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "error.hpp"
+#include "pair_search.hpp"
 
 namespace gs::analyze {
 
@@ -221,53 +222,14 @@ GrainCorrelation::Terms GrainCorrelation::terms(const Frame& frame, const std::v
     t.sum[b] += di * dj;
     t.count[b] += 1.0;
   };
-  // Cells at least `reach` wide: a grain's partners within reach lie in the 3 x 3 cells around
-  // it (the rows above and below shifted by ±δ across the boundary). With fewer than 3 cells
-  // a side the neighbourhoods would overlap: every pair is tried instead.
-  const int nx = static_cast<int>(box.length() / reach), ny = static_cast<int>(box.height() / reach);
-  if (nx < 3 || ny < 3) {
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j) pair(frame.position[i], delta[i], frame.position[j], delta[j]);
-  } else {
-    // The grains in the order of their cells, positions and fluctuations copied in that
-    // order: a cell's neighbours are then near in memory (in the order of the frame they were
-    // scattered, and a million grains ran 2.4 times slower per grain than 10^5).
-    const double wx = box.length() / nx, wy = box.height() / ny;
-    auto column = [&](double x) { return static_cast<int>(std::floor(x / wx)); };
-    std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * ny + 1, 0), cell(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const int cx = std::clamp(column(frame.position[k].x), 0, nx - 1);
-      const int cy = std::clamp(static_cast<int>(frame.position[k].y / wy), 0, ny - 1);
-      cell[k] = static_cast<std::uint32_t>(cy * nx + cx);
-      ++start[cell[k] + 1];
-    }
-    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-    std::vector<Vec2> position(n);
-    std::vector<double> fluctuation(n);
-    {
-      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::uint32_t at = fill[cell[k]]++;
-        position[at] = frame.position[k];
-        fluctuation[at] = delta[k];
-      }
-    }
-    for (int row = 0; row < ny; ++row)
-      for (int col = 0; col < nx; ++col) {
-        const auto here = static_cast<std::size_t>(row * nx + col);
-        for (std::uint32_t a = start[here]; a < start[here + 1]; ++a)
-          box.for_each_adjacent_row(row, ny, [&](int r, double shift) {
-            // The row's images lie shifted by `shift`: its columns around x − shift.
-            const int centre = column(position[a].x - shift);
-            for (int dc = -1; dc <= 1; ++dc) {
-              const int c = ((centre + dc) % nx + nx) % nx;
-              const auto at = static_cast<std::size_t>(r * nx + c);
-              for (std::uint32_t o = std::max(start[at], a + 1); o < start[at + 1]; ++o)
-                pair(position[a], fluctuation[a], position[o], fluctuation[o]);
-            }
-          });
-      }
-  }
+  // The fluctuations copied in the search's order, beside its positions (pair_search.hpp).
+  const CellPairs cells(box, frame.position, reach);
+  std::vector<double> fluctuation(n);
+  for (std::size_t slot = 0; slot < n; ++slot) fluctuation[slot] = delta[cells.order()[slot]];
+  const std::vector<Vec2>& position = cells.positions();
+  cells.for_each(box, [&](std::uint32_t a, std::uint32_t b) {
+    pair(position[a], fluctuation[a], position[b], fluctuation[b]);
+  });
   for (std::size_t b = 0; b < bins; ++b)
     if (t.count[b] > 0) t.sum[b] /= t.count[b] * variance;
   return t;

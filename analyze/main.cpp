@@ -29,6 +29,7 @@ constexpr Command commands[] = {
     {"persistence", gs::analyze::persistence, "contact persistence P(D) and D_p"},
     {"clusters", gs::analyze::clusters, "clusters of the contact network and voids, percolation, lifetimes"},
     {"profile", gs::analyze::profile, "profiles across the cell and the flow state (homogeneous, band, fracture)"},
+    {"network", gs::analyze::network, "the contact network behind the stress: stress parts, anisotropies, forces, friction, g(r)"},
 };
 
 void usage(std::ostream& out) {

@@ -15,6 +15,8 @@ add_library(gs_analysis STATIC
   analyze/clusters.cpp
   analyze/profile.cpp
   analyze/structure_commands.cpp
+  analyze/network.cpp
+  analyze/network_commands.cpp
 )
 target_include_directories(gs_analysis PUBLIC analyze)
 target_link_libraries(gs_analysis PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX ZLIB::ZLIB

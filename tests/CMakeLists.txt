@@ -96,6 +96,7 @@ set_tests_properties(integration.accuracy_charts PROPERTIES LABELS integration T
 
 set(GS_TEST_LIBS gs_analysis gs_engine)
 gs_test(test_import unit test_import.cpp)
+gs_test(test_network unit test_network.cpp)
 
 # Exports read back by LAMMPS and ASE, a LAMMPS-written dump imported (skipped without them).
 add_test(NAME integration.exchange COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exchange_test.sh

@@ -36,7 +36,7 @@ expect() {  # expect NAME CONDITION...
 check sim-help 0 "$sim" --help
 expect sim-help-text grep -q -- --inertial-number out.txt
 check analyze-help 0 "$analyze" --help
-for sub in info pack cat export import clusters profile; do
+for sub in info pack cat export import clusters profile network; do
   check "analyze-$sub-help" 0 "$analyze" "$sub" --help
   expect "analyze-$sub-help-text" grep -q usage out.txt
 done
@@ -294,6 +294,32 @@ sys.exit(0 if len(g) == 5 and abs(sum(g) / 5 - 1) < 1e-9 and p['state'] in ('hom
 "$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" profile - --json >pipe-profile.json
 expect profile-from-stdin grep -q '"state"' pipe-profile.json
 check profile-bad-window 2 "$analyze" profile dense.h5 --window 0
+# The contact network: its parts add up to the stress it reports, on an archive and a stream,
+# and the same on 1 and 2 threads; bad options and frames without contacts are one line.
+check network 0 "$analyze" network dense.h5 --json
+expect network-json /usr/bin/python3 -c "
+import json, sys
+n = json.load(open('out.txt'))
+p = n['stress_parts']
+share = lambda k, q: p[k]['share_of_' + q]['mean']
+ok = all(abs(share('kinetic', q) + share(a, q) + share(b, q) - (1 if q == 'p' else n['mu']['mean'])) < 1e-9
+         for q in ('p', 'mu') for a, b in (('normal', 'tangential'), ('compressive', 'tensile'), ('strong', 'weak')))
+ok = ok and 0 < n['anisotropy']['a_c']['mean'] < 1 and n['from_strain'] > 0
+ok = ok and abs(sum(n['angular']['density']) * 3.141592653589793 / 18 - 1) < 1e-9
+sys.exit(0 if ok else 1)"
+for t in 1 2; do
+  check "network-threads-$t" 0 "$analyze" network dense.h5 --threads "$t" --json
+  mv out.txt "network$t.json"
+done
+expect network-threads-same cmp -s network1.json network2.json
+"$analyze" cat dense.h5 -o - | "$analyze" network - --from-strain 2 --json >pipe-network.json
+expect network-from-stdin grep -q '"stress_force_fabric"' pipe-network.json
+check network-bad-bin 2 "$analyze" network dense.h5 --force-bin 0
+expect network-bad-bin-says grep -q -- '--force-bin must be > 0' err.txt
+check network-rdf-too-far 1 "$analyze" network dense.h5 --rdf-max 40
+expect network-rdf-too-far-says grep -q 'g(r) up to 40 d needs a cell' err.txt
+check network-no-contacts 1 "$analyze" network dilute.gs --from-strain 0
+expect network-no-contacts-says grep -q 'no contacts' err.txt
 "$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" rheology - --json >pipe-rheology.json
 expect rheology-from-stdin grep -q '"flow_state": "unknown"' pipe-rheology.json
 check rheology-flow 0 "$analyze" rheology dense.h5 --json

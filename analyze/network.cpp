@@ -1,0 +1,317 @@
+#include "network.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+#include "error.hpp"
+#include "pair_search.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+void add_outer(Tensor& t, double f, Vec2 a, Vec2 b) {  // t += f a ⊗ b
+  t[0] += f * a.x * b.x;
+  t[1] += f * a.x * b.y;
+  t[2] += f * a.y * b.x;
+  t[3] += f * a.y * b.y;
+}
+
+Tensor operator+(const Tensor& a, const Tensor& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]}; }
+
+Tensor scaled(const Tensor& a, double f) { return {a[0] * f, a[1] * f, a[2] * f, a[3] * f}; }
+
+/// A(X) = 4 dev(X) / trace, the deviator of the symmetric part as a 2-vector.
+Anisotropy deviator(const Tensor& x, double trace) {
+  if (!(std::abs(trace) > 0)) return {NAN, NAN};
+  return {2.0 * (x[0] - x[3]) / trace, 2.0 * (x[1] + x[2]) / trace};
+}
+
+void check_bins(const std::string& name, double width, double range) {
+  if (!(width > 0) || !std::isfinite(width)) throw UsageError(name + " must be > 0 and finite; got " + show(width));
+  if (!(range / width <= 1e6)) throw UsageError(name + " " + show(width) + " makes more than 10^6 bins");
+}
+
+}  // namespace
+
+double Anisotropy::direction_deg() const {
+  double theta = 0.5 * std::atan2(s, c) * 180.0 / pi;
+  if (theta < 0) theta += 180.0;
+  return theta;
+}
+
+NetworkAnalysis::NetworkAnalysis(double shear_rate, FrictionLimit limit, Options options)
+    : m_shear_rate(shear_rate), m_limit(limit), m_options(options) {
+  if (!std::isfinite(shear_rate)) throw UsageError("the shear rate must be finite; got " + show(shear_rate));
+  if (options.angle_bins < 2 || options.angle_bins > 1000000)
+    throw UsageError("--angle-bins must be in [2, 10^6]; got " + std::to_string(options.angle_bins));
+  if (options.mobilisation_bins < 1 || options.mobilisation_bins > 1000000)
+    throw UsageError("--mobilisation-bins must be in [1, 10^6]; got " + std::to_string(options.mobilisation_bins));
+  check_bins("--force-bin", options.force_bin, 1.0);
+  if (!(options.rdf_max >= 0) || !std::isfinite(options.rdf_max))
+    throw UsageError("--rdf-max must be >= 0 and finite; got " + show(options.rdf_max));
+  if (options.rdf_max > 0) check_bins("--rdf-bin", options.rdf_bin, options.rdf_max);
+}
+
+NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
+  const Box& box = frame.box;
+  const ContactList& c = frame.contacts;
+  const std::size_t n = frame.size(), m = c.size();
+  if (m == 0) throw InputError("frame at step " + std::to_string(frame.step) + " has no contacts");
+  NetworkFrame out;
+  out.strain = frame.strain;
+  out.grains = n;
+  out.contacts = m;
+  const double area = box.area(), half_height = 0.5 * box.height();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 dv{frame.velocity[k].x - m_shear_rate * (frame.position[k].y - half_height), frame.velocity[k].y};
+    add_outer(out.kinetic, frame.mass[k], dv, dv);
+  }
+  // Branch vectors, then the frame's means, then the parts that need them.
+  std::vector<Vec2> branch(m);
+  double sum_fn = 0.0, sum_abs = 0.0, sum_l = 0.0;
+  for (std::size_t e = 0; e < m; ++e) {
+    branch[e] = box.minimum_image(frame.position[c.j[e]] - frame.position[c.i[e]]);
+    sum_fn += c.normal_force[e];
+    sum_abs += std::abs(c.normal_force[e]);
+    sum_l += norm(branch[e]);
+  }
+  out.mean_normal_force = sum_fn / double(m);
+  out.mean_abs_normal_force = sum_abs / double(m);
+  out.mean_branch = sum_l / double(m);
+  Tensor fabric{}, chi_n{}, chi_t{}, chi_l{};
+  const std::size_t bins = m_options.angle_bins;
+  out.angle_count.assign(bins, 0.0);
+  out.angle_normal.assign(bins, 0.0);
+  out.angle_tangential.assign(bins, 0.0);
+  out.angle_branch.assign(bins, 0.0);
+  out.mobilisation_histogram.assign(m_limit.known() ? m_options.mobilisation_bins : 0, 0.0);
+  std::vector<std::uint32_t> degree(n, 0);
+  for (std::size_t e = 0; e < m; ++e) {
+    const Vec2 r = branch[e];
+    const double l = norm(r);
+    const Vec2 u = r * (1.0 / l), t = perp(u);
+    const double fn = c.normal_force[e], ft = c.tangential_force[e];
+    const bool tensile = !(fn > 0);
+    add_outer(tensile ? out.normal_tensile : out.normal_compressive, fn, u, r);
+    add_outer(tensile ? out.tangential_tensile : out.tangential_compressive, ft, t, r);
+    const bool strong = std::abs(fn) > out.mean_abs_normal_force;
+    add_outer(strong ? out.strong : out.weak, fn, u, r);
+    add_outer(strong ? out.strong : out.weak, ft, t, r);
+    out.tensile_contacts += tensile;
+    out.strong_contacts += strong;
+    add_outer(fabric, 1.0, u, u);
+    add_outer(chi_n, fn, u, u);
+    add_outer(chi_l, l, u, u);
+    // sym(t ⊗ n): its xx and yy parts are −n_x n_y and n_x n_y, its off-diagonal (n_x² − n_y²)/2.
+    chi_t[0] -= ft * u.x * u.y;
+    chi_t[3] += ft * u.x * u.y;
+    chi_t[1] += 0.5 * ft * (u.x * u.x - u.y * u.y);
+    chi_t[2] = chi_t[1];
+    double theta = std::atan2(u.y, u.x);
+    if (theta < 0) theta += pi;
+    const auto b = std::min(bins - 1, static_cast<std::size_t>(theta / pi * double(bins)));
+    out.angle_count[b] += 1.0;
+    out.angle_normal[b] += fn;
+    out.angle_tangential[b] += ft;
+    out.angle_branch[b] += l;
+    ++degree[c.i[e]];
+    ++degree[c.j[e]];
+    if (out.mean_normal_force > 0)
+      out.force_histogram[static_cast<std::int64_t>(std::floor(fn / out.mean_normal_force / m_options.force_bin))] += 1.0;
+    if (m_limit.known()) {
+      const double limit = m_limit.friction * (m_limit.total ? std::max(fn, 0.0) : m_limit.stiffness * c.overlap[e]);
+      if (limit > 0) {
+        const double mobilised = std::abs(ft) / limit;
+        ++out.frictioned;
+        out.sliding += mobilised >= 1.0 - 1e-9;
+        const std::size_t mb = m_options.mobilisation_bins;
+        out.mobilisation_histogram[std::min(mb - 1, static_cast<std::size_t>(mobilised * double(mb)))] += 1.0;
+      } else {
+        ++out.unfrictioned;
+      }
+    }
+  }
+  out.contact = out.normal_compressive + out.normal_tensile + out.tangential_compressive + out.tangential_tensile;
+  out.kinetic = scaled(out.kinetic, 1.0 / area);
+  for (Tensor* t : {&out.contact, &out.normal_compressive, &out.normal_tensile, &out.tangential_compressive,
+                    &out.tangential_tensile, &out.strong, &out.weak})
+    *t = scaled(*t, 1.0 / area);
+  // Anisotropies (NetworkAnalysis): the fabric's trace is the number of contacts.
+  out.fabric = deviator(fabric, double(m));
+  const Anisotropy forces = deviator(chi_n, sum_fn), with_tangential = deviator(chi_n + chi_t, sum_fn);
+  out.normal = forces - out.fabric;
+  out.tangential = with_tangential - forces;
+  out.branch = deviator(chi_l, sum_l) - out.fabric;
+  const Tensor total = out.kinetic + out.contact;
+  out.pressure = total[3];
+  out.mu = -total[1] / total[3];
+  const double sum_c = out.fabric.c + out.normal.c + out.tangential.c + out.branch.c;
+  const double sum_s = out.fabric.s + out.normal.s + out.tangential.s + out.branch.s;
+  out.mu_sff = -0.5 * sum_s / (1.0 - 0.5 * sum_c);
+  out.mu_sff_aligned = 0.5 * (out.fabric.magnitude() + out.normal.magnitude() + out.tangential.magnitude() +
+                              out.branch.magnitude());
+  const Tensor& s = out.contact;
+  out.q_over_p = std::hypot(0.5 * (s[0] - s[3]), 0.5 * (s[1] + s[2])) / (0.5 * (s[0] + s[3]));
+  // Rattlers: fewer than two contacts.
+  std::size_t between = 0;
+  for (std::size_t e = 0; e < m; ++e) between += degree[c.i[e]] >= 2 && degree[c.j[e]] >= 2;
+  for (std::size_t k = 0; k < n; ++k) out.rattlers += degree[k] < 2;
+  out.coordination = 2.0 * double(m) / double(n);
+  out.coordination_without_rattlers = n > out.rattlers ? 2.0 * double(between) / double(n - out.rattlers) : 0.0;
+  // g(r): pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
+  if (m_options.rdf_max > 0) {
+    const double reach = m_options.rdf_max;
+    if (!(reach < 0.5 * std::min(box.length(), box.height())))
+      throw InputError("frame at step " + std::to_string(frame.step) + ": g(r) up to " + show(reach) +
+                       " d needs a cell of more than " + show(2 * reach) + " d each way, and it is " +
+                       show(box.length()) + " x " + show(box.height()) + " (lower --rdf-max)");
+    const auto rdf_bins = static_cast<std::size_t>(std::ceil(reach / m_options.rdf_bin - 1e-9));
+    out.pair_counts.assign(rdf_bins, 0.0);
+    const CellPairs cells(box, frame.position, reach);
+    const std::vector<Vec2>& p = cells.positions();
+    const double reach2 = reach * reach, inverse_bin = 1.0 / m_options.rdf_bin;
+    cells.for_each(box, [&](std::uint32_t a, std::uint32_t b) {
+      const double r2 = norm2(box.minimum_image(p[b] - p[a]));
+      if (r2 >= reach2) return;
+      const auto bin = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
+      if (bin < rdf_bins) out.pair_counts[bin] += 1.0;
+    });
+    out.pair_norm = double(n) * double(n - 1) / area;
+  }
+  return out;
+}
+
+void NetworkAnalysis::add(NetworkFrame frame) { m_frames.push_back(std::move(frame)); }
+
+NetworkAnalysis::Summary NetworkAnalysis::summary() const {
+  if (m_frames.empty()) throw InputError("no frame to analyse");
+  Summary s;
+  s.frames = m_frames.size();
+  s.from_strain = m_frames.front().strain;
+  s.to_strain = m_frames.back().strain;
+  auto series = [&](auto value) {
+    std::vector<double> v;
+    v.reserve(m_frames.size());
+    for (const NetworkFrame& f : m_frames) v.push_back(value(f));
+    return block_average(v);
+  };
+  s.pressure = series([](const NetworkFrame& f) { return f.pressure; });
+  s.mu = series([](const NetworkFrame& f) { return f.mu; });
+  s.kinetic_share_p = series([](const NetworkFrame& f) { return f.kinetic[3] / f.pressure; });
+  s.kinetic_share_mu = series([](const NetworkFrame& f) { return -f.kinetic[1] / f.pressure; });
+  using Part = Tensor (*)(const NetworkFrame&);
+  const std::vector<std::pair<std::string, Part>> parts = {
+      {"contact", [](const NetworkFrame& f) { return f.contact; }},
+      {"normal", [](const NetworkFrame& f) { return f.normal_compressive + f.normal_tensile; }},
+      {"tangential", [](const NetworkFrame& f) { return f.tangential_compressive + f.tangential_tensile; }},
+      {"compressive", [](const NetworkFrame& f) { return f.normal_compressive + f.tangential_compressive; }},
+      {"tensile", [](const NetworkFrame& f) { return f.normal_tensile + f.tangential_tensile; }},
+      {"normal_compressive", [](const NetworkFrame& f) { return f.normal_compressive; }},
+      {"normal_tensile", [](const NetworkFrame& f) { return f.normal_tensile; }},
+      {"tangential_compressive", [](const NetworkFrame& f) { return f.tangential_compressive; }},
+      {"tangential_tensile", [](const NetworkFrame& f) { return f.tangential_tensile; }},
+      {"strong", [](const NetworkFrame& f) { return f.strong; }},
+      {"weak", [](const NetworkFrame& f) { return f.weak; }},
+  };
+  for (const auto& [name, part] : parts) {
+    s.part_names.push_back(name);
+    s.share_p.push_back(series([part](const NetworkFrame& f) { return part(f)[3] / f.pressure; }));
+    s.share_mu.push_back(series([part](const NetworkFrame& f) { return -part(f)[1] / f.pressure; }));
+  }
+  s.a_c = series([](const NetworkFrame& f) { return f.fabric.magnitude(); });
+  s.a_n = series([](const NetworkFrame& f) { return f.normal.magnitude(); });
+  s.a_t = series([](const NetworkFrame& f) { return f.tangential.magnitude(); });
+  s.a_l = series([](const NetworkFrame& f) { return f.branch.magnitude(); });
+  auto direction = [&](auto field) {
+    Anisotropy mean;
+    for (const NetworkFrame& f : m_frames) {
+      mean.c += field(f).c;
+      mean.s += field(f).s;
+    }
+    return mean.direction_deg();
+  };
+  s.theta_c = direction([](const NetworkFrame& f) { return f.fabric; });
+  s.theta_n = direction([](const NetworkFrame& f) { return f.normal; });
+  s.theta_t = direction([](const NetworkFrame& f) { return f.tangential; });
+  s.theta_l = direction([](const NetworkFrame& f) { return f.branch; });
+  s.mu_sff = series([](const NetworkFrame& f) { return f.mu_sff; });
+  s.mu_sff_aligned = series([](const NetworkFrame& f) { return f.mu_sff_aligned; });
+  s.q_over_p = series([](const NetworkFrame& f) { return f.q_over_p; });
+  s.sff_error = series([](const NetworkFrame& f) { return f.mu_sff - f.mu; });
+  s.sff_aligned_error = series([](const NetworkFrame& f) { return f.mu_sff_aligned - f.mu; });
+  s.tensile_fraction = series([](const NetworkFrame& f) { return double(f.tensile_contacts) / double(f.contacts); });
+  s.strong_fraction = series([](const NetworkFrame& f) { return double(f.strong_contacts) / double(f.contacts); });
+  s.rattler_fraction = series([](const NetworkFrame& f) { return double(f.rattlers) / double(f.grains); });
+  s.coordination = series([](const NetworkFrame& f) { return f.coordination; });
+  s.coordination_without_rattlers = series([](const NetworkFrame& f) { return f.coordination_without_rattlers; });
+  if (m_limit.known()) {
+    s.sliding_fraction = series([](const NetworkFrame& f) { return double(f.sliding) / double(f.contacts); });
+    s.unfrictioned_fraction = series([](const NetworkFrame& f) { return double(f.unfrictioned) / double(f.contacts); });
+  } else {
+    s.sliding_fraction = s.unfrictioned_fraction = {NAN, NAN, 0};
+  }
+  // Distributions over every frame's contacts.
+  std::map<std::int64_t, double> forces;
+  double force_total = 0.0;
+  std::vector<double> mobilisation(m_limit.known() ? m_options.mobilisation_bins : 0, 0.0);
+  double mobilisation_total = 0.0;
+  const std::size_t bins = m_options.angle_bins;
+  std::vector<double> count(bins, 0.0), normal(bins, 0.0), tangential(bins, 0.0), length(bins, 0.0);
+  double mean_fn = 0.0, mean_l = 0.0, contacts = 0.0;
+  std::vector<double> pairs, norm;
+  for (const NetworkFrame& f : m_frames) {
+    for (const auto& [bin, value] : f.force_histogram) {
+      forces[bin] += value;
+      force_total += value;
+    }
+    for (std::size_t b = 0; b < mobilisation.size(); ++b) {
+      mobilisation[b] += f.mobilisation_histogram[b];
+      mobilisation_total += f.mobilisation_histogram[b];
+    }
+    for (std::size_t b = 0; b < bins; ++b) {
+      count[b] += f.angle_count[b];
+      normal[b] += f.angle_normal[b];
+      tangential[b] += f.angle_tangential[b];
+      length[b] += f.angle_branch[b];
+    }
+    mean_fn += f.mean_normal_force * double(f.contacts);
+    mean_l += f.mean_branch * double(f.contacts);
+    contacts += double(f.contacts);
+    if (pairs.size() < f.pair_counts.size()) pairs.resize(f.pair_counts.size(), 0.0);
+    for (std::size_t b = 0; b < f.pair_counts.size(); ++b) pairs[b] += f.pair_counts[b];
+    norm.push_back(f.pair_norm);
+  }
+  mean_fn /= contacts;
+  mean_l /= contacts;
+  const double width = m_options.force_bin;
+  for (const auto& [bin, value] : forces) {
+    s.force_x.push_back((double(bin) + 0.5) * width);
+    s.force_density.push_back(value / (force_total * width));
+  }
+  const double mb = double(mobilisation.size());
+  for (std::size_t b = 0; b < mobilisation.size(); ++b) {
+    s.mobilisation_x.push_back((double(b) + 0.5) / mb);
+    s.mobilisation_density.push_back(mobilisation_total > 0 ? mobilisation[b] * mb / mobilisation_total : NAN);
+  }
+  const double dtheta = pi / double(bins);
+  for (std::size_t b = 0; b < bins; ++b) {
+    s.angle_deg.push_back((double(b) + 0.5) * 180.0 / double(bins));
+    s.angle_density.push_back(count[b] / (contacts * dtheta));
+    s.angle_normal.push_back(count[b] > 0 ? normal[b] / count[b] / mean_fn : NAN);
+    s.angle_tangential.push_back(count[b] > 0 ? tangential[b] / count[b] / mean_fn : NAN);
+    s.angle_branch.push_back(count[b] > 0 ? length[b] / count[b] / mean_l : NAN);
+  }
+  double norm_sum = 0.0;
+  for (double x : norm) norm_sum += x;
+  for (std::size_t b = 0; b < pairs.size(); ++b) {
+    const double r0 = double(b) * m_options.rdf_bin, r1 = std::min(r0 + m_options.rdf_bin, m_options.rdf_max);
+    s.rdf_r.push_back(0.5 * (r0 + r1));
+    s.rdf_g.push_back(2.0 * pairs[b] / (norm_sum * pi * (r1 * r1 - r0 * r0)));
+  }
+  return s;
+}
+
+}  // namespace gs::analyze

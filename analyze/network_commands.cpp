@@ -1,0 +1,202 @@
+// gs-analyze network: the contact network behind the stress (docs/structure.md, "The contact
+// network").
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "error.hpp"
+#include "frame_pipeline.hpp"
+#include "json.hpp"
+#include "network.hpp"
+#include "options.hpp"
+#include "rheology.hpp"
+
+namespace gs::analyze {
+
+namespace {
+
+Json estimate(const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error); }
+
+Json anisotropy(const Estimate& a, double direction) {
+  return Json().number("mean", a.mean).number("error", a.error).number("direction_deg", direction);
+}
+
+/// The friction limit of a run: the options where given, else its /parameters.
+FrictionLimit friction_limit(const Parameters& p, const po::variables_map& vm, std::string& basis) {
+  FrictionLimit limit;
+  limit.friction = vm.count("friction") ? vm["friction"].as<double>() : numeric_parameter(p, "friction", NAN);
+  limit.stiffness = vm.count("stiffness") ? vm["stiffness"].as<double>() : numeric_parameter(p, "stiffness", NAN);
+  std::string law = vm.count("coulomb-limit") ? vm["coulomb-limit"].as<std::string>() : "";
+  if (law.empty()) {
+    const auto it = p.find("coulomb_limit");
+    law = it != p.end() ? it->second : "elastic";
+  }
+  if (law != "elastic" && law != "total")
+    throw UsageError("--coulomb-limit must be elastic or total; got '" + law + "'");
+  limit.total = law == "total";
+  for (const char* flag : {"friction", "stiffness"})
+    if (vm.count(flag) && !(vm[flag].as<double>() > 0 && std::isfinite(vm[flag].as<double>())))
+      throw UsageError(std::string("--") + flag + " must be > 0 and finite; got " + show(vm[flag].as<double>()));
+  basis = limit.known() ? "mu = " + brief(limit.friction) + ", " + law + " limit" +
+                              (limit.total ? "" : ", k_n/P = " + brief(limit.stiffness))
+                        : "unknown (no friction or stiffness in the run's parameters: pass --friction, "
+                          "--stiffness, --coulomb-limit)";
+  return limit;
+}
+
+}  // namespace
+
+int network(int argc, char** argv) {
+  po::options_description options("options");
+  std::string input;
+  double from_strain = 0.0, rate = 0.0;
+  long threads = 0;
+  NetworkAnalysis::Options o;
+  options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
+      "from-strain", po::value(&from_strain),
+      "use only frames at this strain or later (default: the steady state rheology detects; a stream on stdin: all)")(
+      "shear-rate", po::value(&rate), "imposed shear rate (default: from the run's parameters)")(
+      "friction", po::value<double>(), "mu of the mobilisation (default: the run's)")(
+      "stiffness", po::value<double>(), "k_n/P of the elastic limit k_n h (default: the run's)")(
+      "coulomb-limit", po::value<std::string>(), "elastic (k_n h) or total (max(f_n, 0)); default: the run's")(
+      "angle-bins", po::value(&o.angle_bins)->default_value(18), "orientation bins over [0, 180) degrees")(
+      "force-bin", po::value(&o.force_bin)->default_value(0.1), "width of the f_n/<f_n> bins")(
+      "mobilisation-bins", po::value(&o.mobilisation_bins)->default_value(20), "bins of |f_t|/(mu f_limit) over [0, 1]")(
+      "rdf-bin", po::value(&o.rdf_bin)->default_value(0.05), "g(r) bin, d")(
+      "rdf-max", po::value(&o.rdf_max)->default_value(5.0), "largest r of g(r), d (0: no g(r))")(
+      "per-frame", "add the per-frame series to the JSON")(
+      "threads", po::value(&threads)->default_value(0), "frames analysed at once (0: every core)")(
+      "json", "print JSON");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!parse(argc, argv, "gs-analyze network RUN [--json]\n\nThe contact network behind the "
+                         "stress, per frame and over the steady state: the stress split into "
+                         "kinetic, normal and tangential, compressive and tensile, strong and "
+                         "weak parts with their shares of P and mu*; the anisotropies of the "
+                         "contact orientations (a_c), normal and tangential forces (a_n, a_t) "
+                         "and branch lengths (a_l), and the stress-force-fabric estimate of "
+                         "mu* against the measured one; P(f_n/<f_n>), the friction "
+                         "mobilisation and the sliding contacts; rattlers; g(r).",
+             options, positional, vm))
+    return exit_ok;
+  const AnalysisStart start = analysis_start(input, vm.count("from-strain") > 0, from_strain);
+  auto reader = open_reader(input);
+  if (!vm.count("shear-rate")) {
+    rate = shear_rate_of(reader->parameters());
+    if (!std::isfinite(rate))
+      throw InputError(reader->source() + ": its parameters give no inertial_number; pass --shear-rate");
+  }
+  std::string limit_basis;
+  const FrictionLimit limit = friction_limit(reader->parameters(), vm, limit_basis);
+  NetworkAnalysis analysis(rate, limit, o);
+  const unsigned workers = worker_count(threads);
+  map_frames<NetworkFrame>(
+      *reader, workers,
+      [&](Frame& frame, unsigned) {
+        try {
+          return analysis.measure(frame);
+        } catch (const InputError& e) {
+          throw InputError(reader->source() + ": " + e.what());
+        }
+      },
+      [&](Record&, std::optional<NetworkFrame>& found) {
+        if (found) analysis.add(std::move(*found));
+      },
+      [&](const Frame& frame) { return frame.strain >= start.strain; });
+  report_tail(*reader);
+  if (analysis.frames() == 0) throw InputError(reader->source() + ": no frame at strain >= " + show(start.strain));
+  if (!limit.known())
+    std::cerr << "gs-analyze: note: " << reader->source() << ": friction law " << limit_basis
+              << "; the mobilisation is not measured\n";
+  const NetworkAnalysis::Summary s = analysis.summary();
+  if (vm.count("json")) {
+    Json parts;
+    for (std::size_t k = 0; k < s.part_names.size(); ++k)
+      parts.object(s.part_names[k], Json().object("share_of_p", estimate(s.share_p[k])).object("share_of_mu", estimate(s.share_mu[k])));
+    parts.object("kinetic", Json().object("share_of_p", estimate(s.kinetic_share_p)).object("share_of_mu", estimate(s.kinetic_share_mu)));
+    Json out;
+    out.text("source", reader->source())
+        .integer("frames", static_cast<long long>(s.frames))
+        .number("from_strain", s.from_strain)
+        .number("to_strain", s.to_strain)
+        .text("frames_from", start.basis)
+        .text("friction_law", limit_basis)
+        .object("sigma_yy", estimate(s.pressure))
+        .object("mu", estimate(s.mu))
+        .object("stress_parts", parts)
+        .object("anisotropy", Json()
+                                  .object("a_c", anisotropy(s.a_c, s.theta_c))
+                                  .object("a_n", anisotropy(s.a_n, s.theta_n))
+                                  .object("a_t", anisotropy(s.a_t, s.theta_t))
+                                  .object("a_l", anisotropy(s.a_l, s.theta_l)))
+        .object("stress_force_fabric", Json()
+                                           .object("mu_sff", estimate(s.mu_sff))
+                                           .object("error", estimate(s.sff_error))
+                                           .object("mu_sff_aligned", estimate(s.mu_sff_aligned))
+                                           .object("aligned_error", estimate(s.sff_aligned_error))
+                                           .object("contact_q_over_p", estimate(s.q_over_p)))
+        .object("contacts", Json()
+                                .object("tensile_fraction", estimate(s.tensile_fraction))
+                                .object("strong_fraction", estimate(s.strong_fraction))
+                                .object("sliding_fraction", estimate(s.sliding_fraction))
+                                .object("unfrictioned_fraction", estimate(s.unfrictioned_fraction))
+                                .object("rattler_fraction", estimate(s.rattler_fraction))
+                                .object("coordination", estimate(s.coordination))
+                                .object("coordination_without_rattlers", estimate(s.coordination_without_rattlers)))
+        .object("normal_force_distribution", Json().number("bin", o.force_bin).array("x", s.force_x).array("density", s.force_density))
+        .object("mobilisation_distribution", Json().array("x", s.mobilisation_x).array("density", s.mobilisation_density))
+        .object("angular", Json()
+                               .array("theta_deg", s.angle_deg)
+                               .array("density", s.angle_density)
+                               .array("normal_force", s.angle_normal)
+                               .array("tangential_force", s.angle_tangential)
+                               .array("branch", s.angle_branch))
+        .object("pair_correlation", Json().array("r", s.rdf_r).array("g", s.rdf_g));
+    if (vm.count("per-frame")) {
+      auto column = [&](auto value) {
+        std::vector<double> v;
+        for (const NetworkFrame& f : analysis.per_frame()) v.push_back(value(f));
+        return v;
+      };
+      out.object("per_frame", Json()
+                                  .array("strain", column([](const NetworkFrame& f) { return f.strain; }))
+                                  .array("mu", column([](const NetworkFrame& f) { return f.mu; }))
+                                  .array("mu_sff", column([](const NetworkFrame& f) { return f.mu_sff; }))
+                                  .array("a_c", column([](const NetworkFrame& f) { return f.fabric.magnitude(); }))
+                                  .array("a_n", column([](const NetworkFrame& f) { return f.normal.magnitude(); }))
+                                  .array("a_t", column([](const NetworkFrame& f) { return f.tangential.magnitude(); }))
+                                  .array("a_l", column([](const NetworkFrame& f) { return f.branch.magnitude(); })));
+    }
+    std::cout << out.str() << "\n";
+    return exit_ok;
+  }
+  auto pm = [](const Estimate& e) {
+    std::ostringstream t;
+    t << std::setprecision(4) << e.mean << " ± " << std::setprecision(2) << e.error;
+    return t.str();
+  };
+  std::cout << "# " << reader->source() << ": " << s.frames << " frames, strain " << s.from_strain << " .. "
+            << s.to_strain << " (" << start.basis << "); friction law " << limit_basis << "\n"
+            << "sigma_yy " << pm(s.pressure) << ", mu* " << pm(s.mu) << "\n"
+            << "# part: share of P, share of mu*\n"
+            << "kinetic " << pm(s.kinetic_share_p) << ", " << pm(s.kinetic_share_mu) << "\n";
+  for (std::size_t k = 0; k < s.part_names.size(); ++k)
+    std::cout << s.part_names[k] << " " << pm(s.share_p[k]) << ", " << pm(s.share_mu[k]) << "\n";
+  std::cout << std::setprecision(4) << "a_c " << pm(s.a_c) << " at " << s.theta_c << " deg\n"
+            << "a_n " << pm(s.a_n) << " at " << s.theta_n << " deg\n"
+            << "a_t " << pm(s.a_t) << " at " << s.theta_t << " deg\n"
+            << "a_l " << pm(s.a_l) << " at " << s.theta_l << " deg\n"
+            << "mu*_sff " << pm(s.mu_sff) << " (error " << pm(s.sff_error) << "); aligned (a_c+a_n+a_t+a_l)/2 "
+            << pm(s.mu_sff_aligned) << " (error " << pm(s.sff_aligned_error) << ")\n"
+            << "tensile contacts " << pm(s.tensile_fraction) << ", sliding " << pm(s.sliding_fraction)
+            << ", unfrictioned " << pm(s.unfrictioned_fraction) << "\n"
+            << "rattlers " << pm(s.rattler_fraction) << ", z " << pm(s.coordination) << ", z without rattlers "
+            << pm(s.coordination_without_rattlers) << "\n";
+  return exit_ok;
+}
+
+}  // namespace gs::analyze
