@@ -53,9 +53,11 @@ NetworkAnalysis::NetworkAnalysis(double shear_rate, FrictionLimit limit, Options
   if (!(options.rdf_max >= 0) || !std::isfinite(options.rdf_max))
     throw UsageError("--rdf-max must be >= 0 and finite; got " + show(options.rdf_max));
   if (options.rdf_max > 0) check_bins("--rdf-bin", options.rdf_bin, options.rdf_max);
+  if (options.rdf_every < 1 || options.rdf_every > 1000000000)
+    throw UsageError("--rdf-every must be in [1, 10^9]; got " + std::to_string(options.rdf_every));
 }
 
-NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
+NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation) const {
   const Box& box = frame.box;
   const ContactList& c = frame.contacts;
   const std::size_t n = frame.size(), m = c.size();
@@ -73,7 +75,8 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
   std::vector<Vec2> branch(m);
   double sum_fn = 0.0, sum_abs = 0.0, sum_l = 0.0;
   for (std::size_t e = 0; e < m; ++e) {
-    branch[e] = box.minimum_image(frame.position[c.j[e]] - frame.position[c.i[e]]);
+    int row;  // both in the primary cell (Frame::validate): the minimum image by comparisons
+    branch[e] = box.minimum_image_in_cell(frame.position[c.j[e]] - frame.position[c.i[e]], row);
     sum_fn += c.normal_force[e];
     sum_abs += std::abs(c.normal_force[e]);
     sum_l += norm(branch[e]);
@@ -119,8 +122,6 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
     out.angle_branch[b] += l;
     ++degree[c.i[e]];
     ++degree[c.j[e]];
-    if (out.mean_normal_force > 0)
-      out.force_histogram[static_cast<std::int64_t>(std::floor(fn / out.mean_normal_force / m_options.force_bin))] += 1.0;
     if (m_limit.known()) {
       const double limit = m_limit.friction * (m_limit.total ? std::max(fn, 0.0) : m_limit.stiffness * c.overlap[e]);
       if (limit > 0) {
@@ -133,6 +134,24 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
         ++out.unfrictioned;
       }
     }
+  }
+  // P(f_n/⟨f_n⟩), over the range of this frame's bins (none when ⟨f_n⟩ ≤ 0: not normalisable).
+  if (out.mean_normal_force > 0) {
+    const double scale = 1.0 / (out.mean_normal_force * m_options.force_bin);
+    double low = INFINITY, high = -INFINITY;
+    for (double fn : c.normal_force) {
+      low = std::min(low, fn);
+      high = std::max(high, fn);
+    }
+    out.force_first = static_cast<std::int64_t>(std::floor(low * scale));
+    const auto last = static_cast<std::int64_t>(std::floor(high * scale));
+    if (last - out.force_first >= 10000000)
+      throw InputError("frame at step " + std::to_string(frame.step) + ": f_n/<f_n> spans " +
+                       show((high - low) / out.mean_normal_force) + ", more than 10^7 bins of --force-bin " +
+                       show(m_options.force_bin));
+    out.force_histogram.assign(static_cast<std::size_t>(last - out.force_first + 1), 0.0);
+    for (double fn : c.normal_force)
+      out.force_histogram[static_cast<std::size_t>(static_cast<std::int64_t>(std::floor(fn * scale)) - out.force_first)] += 1.0;
   }
   out.contact = out.normal_compressive + out.normal_tensile + out.tangential_compressive + out.tangential_tensile;
   out.kinetic = scaled(out.kinetic, 1.0 / area);
@@ -162,7 +181,7 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
   out.coordination = 2.0 * double(m) / double(n);
   out.coordination_without_rattlers = n > out.rattlers ? 2.0 * double(between) / double(n - out.rattlers) : 0.0;
   // g(r): pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
-  if (m_options.rdf_max > 0) {
+  if (m_options.rdf_max > 0 && pair_correlation) {
     const double reach = m_options.rdf_max;
     if (!(reach < 0.5 * std::min(box.length(), box.height())))
       throw InputError("frame at step " + std::to_string(frame.step) + ": g(r) up to " + show(reach) +
@@ -174,7 +193,8 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame) const {
     const std::vector<Vec2>& p = cells.positions();
     const double reach2 = reach * reach, inverse_bin = 1.0 / m_options.rdf_bin;
     cells.for_each(box, [&](std::uint32_t a, std::uint32_t b) {
-      const double r2 = norm2(box.minimum_image(p[b] - p[a]));
+      int row;  // both in the primary cell: the minimum image by comparisons
+      const double r2 = norm2(box.minimum_image_in_cell(p[b] - p[a], row));
       if (r2 >= reach2) return;
       const auto bin = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
       if (bin < rdf_bins) out.pair_counts[bin] += 1.0;
@@ -263,10 +283,11 @@ NetworkAnalysis::Summary NetworkAnalysis::summary() const {
   double mean_fn = 0.0, mean_l = 0.0, contacts = 0.0;
   std::vector<double> pairs, norm;
   for (const NetworkFrame& f : m_frames) {
-    for (const auto& [bin, value] : f.force_histogram) {
-      forces[bin] += value;
-      force_total += value;
-    }
+    for (std::size_t k = 0; k < f.force_histogram.size(); ++k)
+      if (f.force_histogram[k] > 0) {
+        forces[f.force_first + static_cast<std::int64_t>(k)] += f.force_histogram[k];
+        force_total += f.force_histogram[k];
+      }
     for (std::size_t b = 0; b < mobilisation.size(); ++b) {
       mobilisation[b] += f.mobilisation_histogram[b];
       mobilisation_total += f.mobilisation_histogram[b];

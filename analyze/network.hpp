@@ -73,10 +73,12 @@ struct NetworkFrame {
   /// is 0 (a tensile contact under the total-force limit carries no friction).
   std::size_t frictioned = 0, sliding = 0, unfrictioned = 0;
 
-  /// Histograms: f_n / ⟨f_n⟩ by bin index (floor(x / force_bin)); mobilisation on
-  /// [0, 1] (mobilisation_bins, the last one closed); per orientation bin of [0°, 180°): the
-  /// count of contacts and their sums of f_n, f_t and l; pair counts of g(r).
-  std::map<std::int64_t, double> force_histogram;
+  /// Histograms: f_n / ⟨f_n⟩ in bins of force_bin, bin k of force_histogram holding
+  /// [(force_first + k) force_bin, (force_first + k + 1) force_bin); mobilisation on [0, 1]
+  /// (mobilisation_bins, the last one closed); per orientation bin of [0°, 180°): the count of
+  /// contacts and their sums of f_n, f_t and l; pair counts of g(r).
+  std::int64_t force_first = 0;
+  std::vector<double> force_histogram;
   std::vector<double> mobilisation_histogram;
   std::vector<double> angle_count, angle_normal, angle_tangential, angle_branch;
   std::vector<double> pair_counts;
@@ -104,14 +106,19 @@ class NetworkAnalysis {
     std::size_t mobilisation_bins = 20;   ///< bins of |f_t|/(μ f_limit) over [0, 1]
     double rdf_bin = 0.05;                ///< g(r) bin, d
     double rdf_max = 5.0;                 ///< largest r of g(r), d (0: no g(r))
+    /// g(r) from every rdf_every-th frame analysed (the command's choice): g(r) to 5 d costs
+    /// several times a frame's read, and its average converges over far fewer frames than the
+    /// network's fluctuations need (docs/structure.md).
+    std::size_t rdf_every = 10;
   };
   /// shear_rate: γ̇ (the kinetic stress is about the mean flow). Throws UsageError for options
   /// out of range (non-positive bins, more than 10⁶ bins of anything, a non-finite rate).
   NetworkAnalysis(double shear_rate, FrictionLimit limit, Options options);
 
-  /// One frame's network. Throws InputError for a frame without contacts or whose g(r) range
-  /// exceeds half its smaller cell side.
-  NetworkFrame measure(const Frame& frame) const;
+  /// One frame's network, with g(r) when `pair_correlation` (and rdf_max > 0). Throws
+  /// InputError for a frame without contacts or whose g(r) range exceeds half its smaller
+  /// cell side.
+  NetworkFrame measure(const Frame& frame, bool pair_correlation = true) const;
   void add(NetworkFrame frame);
 
   std::size_t frames() const { return m_frames.size(); }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include "cli.hpp"
@@ -67,6 +69,7 @@ int network(int argc, char** argv) {
       "mobilisation-bins", po::value(&o.mobilisation_bins)->default_value(20), "bins of |f_t|/(mu f_limit) over [0, 1]")(
       "rdf-bin", po::value(&o.rdf_bin)->default_value(0.05), "g(r) bin, d")(
       "rdf-max", po::value(&o.rdf_max)->default_value(5.0), "largest r of g(r), d (0: no g(r))")(
+      "rdf-every", po::value(&o.rdf_every)->default_value(10), "g(r) from every K-th frame analysed")(
       "per-frame", "add the per-frame series to the JSON")(
       "threads", po::value(&threads)->default_value(0), "frames analysed at once (0: every core)")(
       "json", "print JSON");
@@ -94,11 +97,21 @@ int network(int argc, char** argv) {
   const FrictionLimit limit = friction_limit(reader->parameters(), vm, limit_basis);
   NetworkAnalysis analysis(rate, limit, o);
   const unsigned workers = worker_count(threads);
+  // Which frames get g(r): every rdf_every-th wanted one, chosen in the trajectory's order
+  // (wanted runs in order), looked up by step where the frame is computed.
+  std::mutex rdf_lock;
+  std::set<std::int64_t> rdf_steps;
+  std::size_t wanted = 0;
   map_frames<NetworkFrame>(
       *reader, workers,
       [&](Frame& frame, unsigned) {
+        bool pair_correlation;
+        {
+          const std::lock_guard<std::mutex> hold(rdf_lock);
+          pair_correlation = rdf_steps.count(frame.step) > 0;
+        }
         try {
-          return analysis.measure(frame);
+          return analysis.measure(frame, pair_correlation);
         } catch (const InputError& e) {
           throw InputError(reader->source() + ": " + e.what());
         }
@@ -106,7 +119,12 @@ int network(int argc, char** argv) {
       [&](Record&, std::optional<NetworkFrame>& found) {
         if (found) analysis.add(std::move(*found));
       },
-      [&](const Frame& frame) { return frame.strain >= start.strain; });
+      [&](const Frame& frame) {
+        if (!(frame.strain >= start.strain)) return false;
+        const std::lock_guard<std::mutex> hold(rdf_lock);
+        if (wanted++ % o.rdf_every == 0) rdf_steps.insert(frame.step);
+        return true;
+      });
   report_tail(*reader);
   if (analysis.frames() == 0) throw InputError(reader->source() + ": no frame at strain >= " + show(start.strain));
   if (!limit.known())
