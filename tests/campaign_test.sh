@@ -52,6 +52,17 @@ with h5py.File(sys.argv[1]) as f:
         assert 0 <= g["voids"].attrs["void_fraction"][0] < 1, name
         nu = g["profile/solid_fraction"][:].mean()
         assert abs(nu - g.attrs["solid_fraction"][0]) < 0.01, (name, nu, g.attrs["solid_fraction"])
+        # The contact network: the kinetic part and each split of the contact part add up to P
+        # and to mu* (of the same frames), and P(theta) is a density over [0, pi).
+        n = g["network"]
+        parts = n["stress_parts"]
+        for q, whole in (("share_of_p", 1.0), ("share_of_mu", n.attrs["mu"][0])):
+            for a, b in (("normal", "tangential"), ("compressive", "tensile"), ("strong", "weak")):
+                total = parts["kinetic"].attrs[q][0] + parts[a].attrs[q][0] + parts[b].attrs[q][0]
+                assert abs(total - whole) < 1e-9, (name, q, a, b, total, whole)
+        density = n["angular/density"][:]
+        assert abs(density.sum() * 3.141592653589793 / len(density) - 1) < 1e-9, name
+        assert 0 <= n.attrs["a_c"][0] < 1 and 0 < n.attrs["a_c"][2] < 180, name
     assert len(f["snapshots"]) == 2
     for s in f["snapshots"].values():
         assert len(s["cluster"]) == len(s["radius"]), "snapshot without cluster labels"

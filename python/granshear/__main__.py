@@ -11,6 +11,7 @@ COMMANDS = {
     # figures and tables, from reduced archives and scans
     "paper": ("granshear.figures.paper", "Figs. 1-6 of the paper from a reduced campaign archive"),
     "transition": ("granshear.figures.transition", "where the cohesive transition lies; Fig. 7"),
+    "network": ("granshear.figures.network", "where mu* comes from: the contact network; Figs. 8 and 9"),
     "validation-table": ("granshear.figures.validation_table", "the tables of docs/validation.md"),
     "accuracy": ("granshear.figures.accuracy", "the charts and tables of docs/accuracy.md"),
     # pipeline steps of the workflows

@@ -3,7 +3,11 @@ and every figure and table is drawn from (layout: data/workflow/README.md):
 
   /runs/<name>         one run: attrs inertial_number, cohesion_number, the steady averages as
                        [mean, error], stiffness, law; groups correlation (R, F), persistence
-                       (D, P), profile, clusters, tensile, voids with their fits and verdicts
+                       (D, P), profile, clusters, tensile, voids with their fits and verdicts,
+                       network (gs-analyze network: attrs mu, a_c .. a_l as [mean, error,
+                       direction], mu_sff, error, contact fractions; stress_parts/<part>
+                       attrs share_of_p, share_of_mu; normal_force_distribution,
+                       mobilisation_distribution, angular, pair_correlation)
   /laws/eta<eta>       the dilatancy and friction laws of one eta (attrs)
   /snapshots/<name>    a few frames with their local solid fractions
 """

@@ -1,5 +1,5 @@
 """Merges the JSON outputs of one run's analyses (rheology, tessellate, correlate, persistence,
-profile, clusters with lasting bonds and voids, clusters with tensile bonds)
+profile, clusters with lasting bonds and voids, clusters with tensile bonds, the contact network)
 into one JSON object on stdout. Usage: granshear merge RUN_BASE (without extension)."""
 import argparse
 import json
@@ -11,7 +11,7 @@ def main(argv=None):
     parser.add_argument("base", help="RUN_BASE, the reports' common path without extension")
     base = parser.parse_args(argv).base
     merged = {}
-    for part in ("rheology", "tessellate", "correlate", "persistence", "profile", "clusters", "tensile"):
+    for part in ("rheology", "tessellate", "correlate", "persistence", "profile", "clusters", "tensile", "network"):
         with open(f"{base}.{part}.json") as f:
             merged[part] = json.load(f)
     json.dump(merged, sys.stdout, indent=1)

@@ -1,6 +1,7 @@
 """Reduces a campaign to one small HDF5 archive: per run the averages with errors, F(R), P(D),
-L_c and D_p with their fit verdicts; the dilatancy and friction laws; a few snapshot frames
-with their local solid fractions. The figures are drawn from this file alone.
+L_c and D_p with their fit verdicts, the contact network's stress parts, anisotropies and
+distributions; the dilatancy and friction laws; a few snapshot frames with their local solid
+fractions. The figures are drawn from this file alone.
 
 Usage: granshear reduce --runs DIR --laws laws.json --snapshots "I:eta,..." --output OUT.h5
        ANALYSIS.json...
@@ -11,6 +12,37 @@ import os
 
 import h5py
 import numpy as np
+
+
+def pair(estimate):
+    return [np.nan if estimate[k] is None else estimate[k] for k in ("mean", "error")]
+
+
+def store_network(g, n):
+    """One run's `gs-analyze network` report: attrs as [mean, error] (anisotropies as [mean,
+    error, direction in degrees]); groups stress_parts (attrs share_of_p, share_of_mu per part),
+    and the distributions as datasets."""
+    g.attrs["frames"] = n["frames"]
+    g.attrs["friction_law"] = n["friction_law"]
+    g.attrs["mu"] = pair(n["mu"])
+    g.attrs["sigma_yy"] = pair(n["sigma_yy"])
+    for key, value in n["anisotropy"].items():
+        g.attrs[key] = pair(value) + [np.nan if value["direction_deg"] is None else value["direction_deg"]]
+    for key, value in n["stress_force_fabric"].items():
+        g.attrs[key] = pair(value)
+    for key, value in n["contacts"].items():
+        g.attrs[key] = pair(value)
+    parts = g.create_group("stress_parts")
+    for key, value in n["stress_parts"].items():
+        h = parts.create_group(key)
+        h.attrs["share_of_p"] = pair(value["share_of_p"])
+        h.attrs["share_of_mu"] = pair(value["share_of_mu"])
+    for group, fields in (("normal_force_distribution", ("x", "density")),
+                          ("mobilisation_distribution", ("x", "density")),
+                          ("angular", ("theta_deg", "density", "normal_force", "tangential_force", "branch")),
+                          ("pair_correlation", ("r", "g"))):
+        for field in fields:
+            g[f"{group}/{field}"] = np.array(n[group][field], dtype=float)
 
 
 def main(argv=None):
@@ -96,6 +128,8 @@ def main(argv=None):
                     w.attrs["spans_y"] = v["spans_y"]
                     w["edges"] = np.array(v["area_distribution"]["edges"], dtype=float)
                     w["voids_per_frame"] = np.array(v["area_distribution"]["voids_per_frame"], dtype=float)
+            if "network" in a:
+                store_network(g.create_group("network"), a["network"])
         laws = out.create_group("laws")
         for entry in json.load(open(args.laws)):
             g = laws.create_group(f"eta{entry['cohesion_number']:g}")
