@@ -97,7 +97,7 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
     const double l = norm(r);
     const Vec2 u = r * (1.0 / l), t = perp(u);
     const double fn = c.normal_force[e], ft = c.tangential_force[e];
-    const bool tensile = !(fn > 0);
+    const bool tensile = fn < 0;
     add_outer(tensile ? out.normal_tensile : out.normal_compressive, fn, u, r);
     add_outer(tensile ? out.tangential_tensile : out.tangential_compressive, ft, t, r);
     const bool strong = std::abs(fn) > out.mean_abs_normal_force;

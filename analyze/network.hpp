@@ -48,7 +48,7 @@ struct NetworkFrame {
   std::size_t grains = 0, contacts = 0;
   Tensor kinetic{}, contact{};
   /// The contact part by force (normal f_n n ⊗ r, tangential f_t t ⊗ r) and by the contact's
-  /// sign of f_n: compressive (f_n > 0) or tensile (f_n ≤ 0).
+  /// sign of f_n: compressive (f_n ≥ 0) or tensile (f_n < 0, held by cohesion or the dashpot).
   Tensor normal_compressive{}, normal_tensile{}, tangential_compressive{}, tangential_tensile{};
   /// The contact part by |f_n| above (strong) or at most (weak) the frame's mean |f_n|.
   Tensor strong{}, weak{};
