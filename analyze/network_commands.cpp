@@ -101,7 +101,7 @@ int network(int argc, char** argv) {
   // (wanted runs in order), looked up by step where the frame is computed.
   std::mutex rdf_lock;
   std::set<std::int64_t> rdf_steps;
-  std::size_t wanted = 0;
+  std::size_t wanted = 0, without_contacts = 0;
   map_frames<NetworkFrame>(
       *reader, workers,
       [&](Frame& frame, unsigned) {
@@ -110,6 +110,7 @@ int network(int argc, char** argv) {
           const std::lock_guard<std::mutex> hold(rdf_lock);
           pair_correlation = rdf_steps.count(frame.step) > 0;
         }
+        if (frame.contacts.size() == 0) return NetworkFrame{};  // counted apart, not analysed
         try {
           return analysis.measure(frame, pair_correlation);
         } catch (const InputError& e) {
@@ -117,7 +118,8 @@ int network(int argc, char** argv) {
         }
       },
       [&](Record&, std::optional<NetworkFrame>& found) {
-        if (found) analysis.add(std::move(*found));
+        if (found && found->contacts == 0) ++without_contacts;
+        else if (found) analysis.add(std::move(*found));
       },
       [&](const Frame& frame) {
         if (!(frame.strain >= start.strain)) return false;
@@ -126,7 +128,12 @@ int network(int argc, char** argv) {
         return true;
       });
   report_tail(*reader);
-  if (analysis.frames() == 0) throw InputError(reader->source() + ": no frame at strain >= " + show(start.strain));
+  if (analysis.frames() == 0)
+    throw InputError(reader->source() + ": no frame with contacts at strain >= " + show(start.strain) + " (" +
+                     std::to_string(without_contacts) + " without)");
+  if (without_contacts > 0)
+    std::cerr << "gs-analyze: note: " << reader->source() << ": left out " << without_contacts
+              << " frame(s) without contacts\n";
   if (!limit.known())
     std::cerr << "gs-analyze: note: " << reader->source() << ": friction law " << limit_basis
               << "; the mobilisation is not measured\n";
@@ -142,6 +149,7 @@ int network(int argc, char** argv) {
         .number("from_strain", s.from_strain)
         .number("to_strain", s.to_strain)
         .text("frames_from", start.basis)
+        .integer("frames_without_contacts", static_cast<long long>(without_contacts))
         .text("friction_law", limit_basis)
         .object("sigma_yy", estimate(s.pressure))
         .object("mu", estimate(s.mu))

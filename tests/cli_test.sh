@@ -103,6 +103,25 @@ same = np.abs(p['position/value'][:] - q['position/value'][:]).max() < 1e-12 and
   (p['id'][:] == q['id'][:]).all() and (a['contacts/pair'][:] == b['contacts/pair'][:]).all() and \
   (a['contacts/normal_force'][:] == b['contacts/normal_force'][:]).all()
 sys.exit(0 if same and b['observables/stress/value'].shape[0] == p['position/value'].shape[0] else 1)"
+# The network of an imported run is the run's own; without its friction law in the parameters
+# the mobilisation is left out, and named: with the law given it is the original's.
+check network-original 0 "$analyze" network piped.h5 --from-strain 0 --rdf-max 0 --json
+mv out.txt network-original.json
+check network-imported 0 "$analyze" network imported.h5 --from-strain 0 --rdf-max 0 --json
+mv out.txt network-imported.json
+expect network-imported-says grep -q 'the mobilisation is not measured' err.txt
+check network-imported-law 0 "$analyze" network imported.h5 --from-strain 0 --rdf-max 0 --friction 0.4 \
+  --stiffness 10000 --coulomb-limit elastic --json
+expect network-imported-same /usr/bin/python3 -c "
+import json, sys
+a, b, c = (json.load(open(f)) for f in ('network-original.json', 'network-imported.json', 'out.txt'))
+near = lambda x, y: abs(x - y) <= 1e-9 * (1 + abs(x))
+ok = all(near(a['anisotropy'][k]['mean'], b['anisotropy'][k]['mean']) for k in ('a_c', 'a_n', 'a_t', 'a_l'))
+ok = ok and near(a['stress_parts']['tensile']['share_of_mu']['mean'], b['stress_parts']['tensile']['share_of_mu']['mean'])
+ok = ok and b['contacts']['sliding_fraction']['mean'] is None
+ok = ok and near(a['contacts']['sliding_fraction']['mean'], c['contacts']['sliding_fraction']['mean'])
+sys.exit(0 if ok else 1)"
+check network-bad-law 2 "$analyze" network imported.h5 --coulomb-limit wet
 # Units: the same run in other units (lengths x2, masses x3, P = 5, so time x sqrt(3/5)),
 # imported with those units, is the run again.
 /usr/bin/python3 - <<'PY'
@@ -319,7 +338,7 @@ expect network-bad-bin-says grep -q -- '--force-bin must be > 0' err.txt
 check network-rdf-too-far 1 "$analyze" network dense.h5 --rdf-max 40
 expect network-rdf-too-far-says grep -q 'g(r) up to 40 d needs a cell' err.txt
 check network-no-contacts 1 "$analyze" network dilute.gs --from-strain 0
-expect network-no-contacts-says grep -q 'no contacts' err.txt
+expect network-no-contacts-says grep -q 'no frame with contacts at strain >= 0' err.txt
 "$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" rheology - --json >pipe-rheology.json
 expect rheology-from-stdin grep -q '"flow_state": "unknown"' pipe-rheology.json
 check rheology-flow 0 "$analyze" rheology dense.h5 --json
