@@ -122,6 +122,8 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   po::notify(vm);
   for (const sim::ParameterRow& row : sim::run_parameter_table())
     sim::set_from_text(row, r.parameters, given.at(std::string(row.key)));
+  // The bar is for a person watching: drawn when stderr is a terminal and -q is absent.
+  r.progress = !vm.count("quiet") && isatty(STDERR_FILENO) == 1;
   r.resume = vm.count("resume") > 0;
   r.force = vm.count("force") > 0;
   if (r.resume && !r.init.empty()) throw UsageError("--init cannot change a resumed run");

@@ -32,6 +32,16 @@ expect() {  # expect NAME CONDITION...
   if "$@"; then passed=$((passed + 1)); else echo "FAIL $name"; failed=$((failed + 1)); fi
 }
 
+# The progress bar is drawn for a person: under a pseudo-terminal, not with -q, never into a
+# file or a pipe.
+if command -v script >/dev/null; then
+  script -qfec "$sim -N 200 --strain 0.5 -o bar.gs" /dev/null >bar.txt 2>&1
+  expect progress-on-a-terminal grep -q 'strain 0.500/0.5' bar.txt
+  script -qfec "$sim -N 200 --strain 0.5 -q -o bar.gs" /dev/null >bar-quiet.txt 2>&1
+  expect progress-quiet test ! -s bar-quiet.txt
+  "$sim" -N 200 --strain 0.5 -o bar.gs 2>bar-redirected.txt
+  expect progress-not-into-a-file test ! -s bar-redirected.txt
+fi
 # --help on every command, on stdout, exit 0.
 check sim-help 0 "$sim" --help
 expect sim-help-text grep -q -- --inertial-number out.txt
