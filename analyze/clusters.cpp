@@ -50,7 +50,7 @@ bool ContactClusters::bonds(const Frame& frame, std::size_t c) {
     case BondRule::contact: return true;
     case BondRule::tensile: return frame.contacts.normal_force[c] < 0;
     case BondRule::lasting: {
-      const std::size_t index = m_frames.size();
+      const std::size_t index = m_fed;
       auto [it, fresh] = m_ages.try_emplace(pair_key(frame, frame.contacts.i[c], frame.contacts.j[c]),
                                             Age{frame.strain, index});
       Age& age = it->second;
@@ -88,17 +88,38 @@ std::optional<PeriodicComponents> ContactClusters::network(const Frame& frame) c
   return connect(frame, [&](std::size_t c) { return !tensile || frame.contacts.normal_force[c] < 0; });
 }
 
-void ContactClusters::add(const Frame& frame) { add(frame, network(frame)); }
+bool ContactClusters::add(const Frame& frame) { return add(frame, network(frame)); }
 
-void ContactClusters::add(const Frame& frame, std::optional<PeriodicComponents> built) {
-  if (!m_frames.empty() && !(frame.strain > m_frames.back().strain))
+void ContactClusters::check_order(const Frame& frame) const {
+  if (!(frame.strain > m_last_fed))
     throw InputError("frame at step " + std::to_string(frame.step) + ": strain " +
-                     show(frame.strain) + " does not follow " + show(m_frames.back().strain));
+                     show(frame.strain) + " does not follow " + show(m_last_fed));
+}
+
+void ContactClusters::prime(const Frame& frame) {
+  if (m_rule != BondRule::lasting) return;
+  check_order(frame);
+  frame.validate();
+  for (std::size_t c = 0; c < frame.contacts.size(); ++c) (void)bonds(frame, c);
+  std::erase_if(m_ages, [&](const auto& entry) { return entry.second.last != m_fed; });
+  if (m_fed++ == 0) m_history_from = frame.strain;
+  m_last_fed = frame.strain;
+}
+
+bool ContactClusters::add(const Frame& frame, std::optional<PeriodicComponents> built) {
+  check_order(frame);
   const std::size_t n = frame.size();
+  if (m_fed == 0) m_history_from = frame.strain;
   if (!built) {  // lasting bonds: the ages of the contacts, frame after frame
     built = connect(frame, [&](std::size_t c) { return bonds(frame, c); });
     // Forget contacts that ended, so the table stays small.
-    std::erase_if(m_ages, [&](const auto& entry) { return entry.second.last != m_frames.size(); });
+    std::erase_if(m_ages, [&](const auto& entry) { return entry.second.last != m_fed; });
+  }
+  ++m_fed;
+  m_last_fed = frame.strain;
+  if (m_rule == BondRule::lasting && frame.strain - m_history_from < m_min_duration * (1 - 1e-9)) {
+    ++m_without_history;  // a contact may have lasted longer than the frames show
+    return false;
   }
   m_labels = built->labels();
   m_components = built->components();
@@ -128,6 +149,7 @@ void ContactClusters::add(const Frame& frame, std::optional<PeriodicComponents> 
   f.percolating_fraction = total_mass > 0 ? spanning / total_mass : 0.0;
   track(frame);
   m_frames.push_back(f);
+  return true;
 }
 
 void ContactClusters::track(const Frame& frame) {

@@ -3,6 +3,7 @@
 // percolation through the Lees–Edwards cell (docs/structure.md).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -65,13 +66,23 @@ class ContactClusters {
   explicit ContactClusters(BondRule rule, double min_duration = 0.0, std::size_t tracked_size = 10);
 
   /// Frames must come in increasing strain; grains are matched across frames by id.
-  void add(const Frame& frame);
+  ///
+  /// Lasting bonds need the frames of the `duration` before a frame: a contact seen first in the
+  /// first frame fed may be older. Frames before an analysis's start are therefore fed with
+  /// prime() (their contacts' ages only, no statistics), and a frame added less than the
+  /// duration after the first frame fed is not counted either (frames_without_history): its
+  /// grains would all look free. add() returns whether the frame was counted.
+  bool add(const Frame& frame);
+  /// Feeds a frame before the analysis's start to the lasting bonds' ages (other rules: nothing).
+  void prime(const Frame& frame);
+  /// Frames added but not counted, for want of a duration of history before them.
+  std::size_t frames_without_history() const { return m_without_history; }
   /// The contact network of a frame for the rules that need no history (contact, tensile):
   /// the part of add() that frames can take in parallel (thread-safe). For `lasting` it is
   /// empty and add() builds it, in order.
   std::optional<PeriodicComponents> network(const Frame& frame) const;
   /// add() with the network of that frame from network().
-  void add(const Frame& frame, std::optional<PeriodicComponents> network);
+  bool add(const Frame& frame, std::optional<PeriodicComponents> network);
   /// Ends the lifetime tracking (clusters still alive are censored).
   void finish();
 
@@ -86,6 +97,8 @@ class ContactClusters {
  private:
   bool bonds(const Frame& frame, std::size_t c);
   void track(const Frame& frame);
+  /// Checks that `frame` follows the last frame fed.
+  void check_order(const Frame& frame) const;
 
   BondRule m_rule;
   double m_min_duration;
@@ -97,6 +110,10 @@ class ContactClusters {
     std::size_t last;
   };
   std::unordered_map<std::uint64_t, Age> m_ages;
+  /// Frames fed (primed or added): the index of the next one; the strains of the first and
+  /// the last fed.
+  std::size_t m_fed = 0, m_without_history = 0;
+  double m_history_from = NAN, m_last_fed = -INFINITY;
   std::vector<ClusterFrame> m_frames;
   std::vector<std::uint32_t> m_labels;
   std::vector<PeriodicComponents::Component> m_components;

@@ -101,15 +101,24 @@ int clusters(int argc, char** argv) {
         return found;
       },
       [&](Record& record, std::optional<Found>& found) {
-        if (!found) return;
-        clusters.add(std::get<Frame>(record), std::move(found->network));
-        if (found->voids) regions.add(std::move(*found->voids));
+        if (!found) {
+          // A frame before the start: history for the lasting bonds.
+          if (const auto* frame = std::get_if<Frame>(&record)) clusters.prime(*frame);
+          return;
+        }
+        if (clusters.add(std::get<Frame>(record), std::move(found->network)) && found->voids)
+          regions.add(std::move(*found->voids));
       },
       [&](const Frame& frame) { return frame.strain >= start; });
   report_tail(*reader);
   clusters.finish();
   const auto& frames = clusters.frames();
-  if (frames.empty()) throw InputError(reader->source() + ": no frame at strain >= " + show(start));
+  if (clusters.frames_without_history() > 0)
+    std::cerr << "gs-analyze: note: " << reader->source() << ": left out the first "
+              << clusters.frames_without_history() << " frame(s) analysed, less than --duration "
+              << duration << " after the run's first frame (their lasting bonds are unknown)\n";
+  if (frames.empty()) throw InputError(reader->source() + ": no frame at strain >= " + show(start) +
+                                       (clusters.frames_without_history() ? " with a --duration of history before it" : ""));
   std::vector<double> size, largest, spanning, count;
   std::vector<bool> px, py;
   for (const auto& f : frames) {
@@ -146,6 +155,7 @@ int clusters(int argc, char** argv) {
       .number("from_strain", frames.front().strain)
       .number("to_strain", frames.back().strain)
       .number("frames", per)
+      .integer("frames_without_history", static_cast<long long>(clusters.frames_without_history()))
       .object("mass_weighted_size", estimate_json(size))
       .object("largest_fraction", estimate_json(largest))
       .object("clusters_per_frame", estimate_json(count))

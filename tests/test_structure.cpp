@@ -176,9 +176,42 @@ TEST(Clusters, LastingRuleWaitsForTheDurationAndRestartsAfterABreak) {
     c.add(f);
   }
   c.finish();
+  // Frames 0-2 come less than the duration after the first frame: not counted (their bonds
+  // are unknown); from frame 3 on the pair bonds once it has touched for 0.25.
+  EXPECT_EQ(c.frames_without_history(), 3u);
   std::vector<std::size_t> largest;
   for (const auto& f : c.frames()) largest.push_back(f.largest);
-  EXPECT_EQ(largest, (std::vector<std::size_t>{1, 1, 1, 2, 1, 1, 1, 1, 2}));
+  EXPECT_EQ(largest, (std::vector<std::size_t>{2, 1, 1, 1, 1, 2}));
+}
+
+TEST(Clusters, LastingBondsKeepTheHistoryBeforeTheFirstFrameAnalysed) {
+  // A pair touching in every frame (every 0.1 of strain). Analysed from strain 0.5 with a
+  // duration of 0.25: with the frames before the start primed it is one cluster from the first
+  // frame analysed on; without them the first three analysed frames have no history.
+  const Box box(10.0, 10.0, 0.0);
+  auto frame = [&](int t) {
+    Frame f = grains_at(box, {{2.0, 2.0}, {2.5, 2.0}}, 0.3, 0.1 * t);
+    add_touching_contacts(f);
+    return f;
+  };
+  ContactClusters primed(BondRule::lasting, 0.25, 2), bare(BondRule::lasting, 0.25, 2);
+  for (int t = 0; t < 5; ++t) primed.prime(frame(t));
+  for (int t = 5; t <= 12; ++t) {
+    EXPECT_TRUE(primed.add(frame(t)));
+    EXPECT_EQ(bare.add(frame(t)), t >= 8);
+  }
+  primed.finish();
+  bare.finish();
+  EXPECT_EQ(primed.frames().size(), 8u);
+  EXPECT_EQ(primed.frames_without_history(), 0u);
+  for (const auto& f : primed.frames()) EXPECT_EQ(f.largest, 2u);
+  EXPECT_EQ(bare.frames().size(), 5u);
+  EXPECT_EQ(bare.frames_without_history(), 3u);
+  // The pair lives through every frame analysed: its lifetime is unknown (censored), not 0.
+  EXPECT_EQ(primed.lifetimes().completed, 0u);
+  EXPECT_EQ(primed.lifetimes().censored, 1u);
+  // Primed frames must come in order, before the added ones.
+  EXPECT_THROW(primed.prime(frame(3)), InputError);
 }
 
 TEST(Clusters, ALifetimeRunsFromTheFirstFrameOfAClusterToTheFirstWithout) {
