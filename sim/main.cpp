@@ -44,10 +44,11 @@ po::options_description parameter_options(std::map<std::string, std::string>& gi
 /// An INI file as the option parser reads it: keys may be written as the long options
 /// (inertial-number) or as an archive's /parameters stores them (inertial_number), so that a
 /// run's own parameters replay (`gs-analyze info RUN --config`). The keys /parameters holds to
-/// describe a run rather than set it are skipped.
-std::string normalised_config(std::istream& in) {
-  static const std::set<std::string> described = {"version", "command_line", "init", "threads",
-                                                  "collision_time", "time_step_absolute", "author"};
+/// describe a run rather than set it are skipped; those derived from the parameters
+/// (collision_time, time_step_absolute) go to `derived`, for the run to check against its own.
+std::string normalised_config(std::istream& in, Parameters& derived) {
+  static const std::set<std::string> described = {"version", "command_line", "init", "threads", "author"};
+  static const std::set<std::string> derived_keys = {"collision_time", "time_step_absolute"};
   std::string out, line;
   while (std::getline(in, line)) {
     const auto equals = line.find('=');
@@ -60,6 +61,13 @@ std::string normalised_config(std::istream& in) {
     std::string key = line.substr(start, equals - start);
     key.erase(key.find_last_not_of(" \t") + 1);
     if (described.count(key)) continue;
+    if (derived_keys.count(key)) {
+      std::string value = line.substr(equals + 1);
+      value.erase(0, value.find_first_not_of(" \t"));
+      value.erase(value.find_last_not_of(" \t\r") + 1);
+      derived[key] = value;
+      continue;
+    }
     std::replace(key.begin(), key.end(), '_', '-');
     out += key + " =" + line.substr(equals + 1) + "\n";
   }
@@ -113,7 +121,8 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
       throw InputError("cannot read --config file " + path + ": " +
                        (std::filesystem::is_directory(path) ? "a directory" : std::strerror(errno)));
     try {
-      std::istringstream normalised(normalised_config(file));
+      std::istringstream normalised(normalised_config(file, r.derived));
+      r.config = path;
       po::store(po::parse_config_file(normalised, parameters), vm);
     } catch (const po::error& e) {
       throw UsageError("--config " + path + ": " + e.what());

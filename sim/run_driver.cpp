@@ -269,6 +269,20 @@ Started resume(const RunRequest& request, const std::string& journal, const std:
   return s;
 }
 
+/// The derived values a --config file states must be the run's own: a file that says
+/// time_step_absolute = 0.001 means a run at that step, not the one time_step gives.
+void check_derived(const RunRequest& request, const ContactScales& scales) {
+  for (const auto& [key, text] : request.derived) {
+    const double actual = key == "collision_time" ? scales.collision_time : scales.dt;
+    char* end = nullptr;
+    const double stated = std::strtod(text.c_str(), &end);
+    const bool parsed = !text.empty() && end && *end == '\0' && std::isfinite(stated);
+    if (!parsed || std::abs(stated - actual) > 1e-9 * std::abs(actual))
+      throw InputError("--config " + request.config + ": " + key + " = " + text + " contradicts this run's " +
+                       show(actual) + " (derived from time_step and the lightest pair: set time_step instead)");
+  }
+}
+
 Started start(const RunRequest& request, const std::string& journal) {
   Started s;
   s.schedule = request.parameters.output;
@@ -284,6 +298,7 @@ Started start(const RunRequest& request, const std::string& journal) {
     s.sim.emplace(from_frame(request.parameters.physics, first, request.given), first);
   }
   intervals(*s.sim, s.schedule);  // refuses a run that cannot be counted, before any output
+  check_derived(request, s.sim->scales());
   Parameters header = RunParameters{s.sim->parameters(), s.schedule}.to_parameters();
   for (const auto& [k, v] : request.provenance) header[k] = v;
   header["init"] = request.init.empty() ? "random contact-free deposition" : request.init;

@@ -22,6 +22,11 @@ struct RunRequest {
   Parameters given;
   /// Recorded in the journal's header beside the parameters (command line, threads, version).
   Parameters provenance;
+  /// Values a --config file gave for what the run derives (collision_time,
+  /// time_step_absolute): a run whose own differ is refused, before any output. `config`
+  /// names the file.
+  Parameters derived;
+  std::string config;
 };
 
 /// Runs (or resumes) to the end. A divergence keeps every frame up to it and throws

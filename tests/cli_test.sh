@@ -378,6 +378,12 @@ expect config-replay-same-parameters cmp -s <(grep -v -e '^#' -e '^command_line'
 printf 'frobnicate_level = 3\n' >bad.ini
 check config-unknown-key 2 "$sim" --config bad.ini -q -o never.gs
 check info-config-json 2 "$analyze" info config.h5 --config --json
+# A derived value that contradicts the run (here the time step in time units, which time_step
+# and the grains set) is refused before any output, naming the file, the key and both values.
+sed 's/^time_step_absolute = .*/time_step_absolute = 0.001/' replay.ini >contradicts.ini
+check config-derived-contradicts 1 "$sim" --config contradicts.ini -q -o never.gs
+expect config-derived-says grep -q 'contradicts.ini: time_step_absolute = 0.001 contradicts this run' err.txt
+expect config-derived-wrote-nothing test ! -e never.gs
 check init-frame 0 "$sim" --init dense.h5:3 --cohesion-number 2 --strain 0.05 -q -o init.h5
 "$analyze" info init.h5 --json >init.json
 expect init-records-source grep -q '"init": "dense.h5:3"' init.json
