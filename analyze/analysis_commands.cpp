@@ -345,6 +345,10 @@ int correlate(int argc, char** argv) {
   return exit_ok;
 }
 
+/// The coarsest frame interval (strain) at which D_p stays within its error bar
+/// (docs/accuracy.md, "Persistence: frame interval": +2–3 % at 0.1, +13–18 % at 0.5).
+constexpr double persistence_interval = 0.1;
+
 int persistence(int argc, char** argv) {
   po::options_description options("options");
   std::vector<std::string> inputs;
@@ -391,6 +395,13 @@ int persistence(int argc, char** argv) {
     if (p.dropped_frames())
       std::cerr << "gs-analyze: note: " << reader->source() << ": left out the last "
                 << p.dropped_frames() << " frame(s), off the even time spacing\n";
+    // The frame interval biases D_p upwards (docs/accuracy.md, "Persistence: frame interval").
+    const auto& lags = p.strain_lags();
+    if (lags.size() > 1 && lags[1] > persistence_interval * 1.05)
+      std::cerr << "gs-analyze: warning: " << reader->source() << ": frames every " << brief(lags[1])
+                << " of strain, coarser than the " << persistence_interval
+                << " that P(D) needs: D_p comes out biased upwards (+13-18 % at 0.5; docs/accuracy.md); "
+                   "write frames every 0.1 (gs-sim --frame-every 0.1)\n";
     curves.push_back(std::move(p));
     names.push_back(reader->source());
   }

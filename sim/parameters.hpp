@@ -49,7 +49,7 @@ struct SimParameters {
 
 /// When a run writes what (in strain), apart from the physics.
 struct OutputSchedule {
-  double frame_every = 0.5;       ///< strain between configurations written
+  double frame_every = 0.1;       ///< strain between configurations written (docs/accuracy.md: what persistence needs)
   double observe_every = 0.01;    ///< strain between observable samples
   double checkpoint_every = 1.0;  ///< strain between checkpoints (file output only)
 };

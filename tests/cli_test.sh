@@ -303,6 +303,13 @@ expect tessellate-damaged-same-warning cmp -s d1.err err.txt
 expect pipeline-correlate grep -q '"correlation_length"' pipe.json
 "$sim" -N 100 --strain 0.0002 --frame-every 0.00005 -q -o dilute.gs
 check persistence-no-contacts 1 "$analyze" persistence dilute.gs
+# Frames coarser than P(D) needs are named; the default interval is fine.
+"$sim" -N 300 --strain 6 --frame-every 0.5 -q -o coarse.h5
+check persistence-coarse 0 "$analyze" persistence coarse.h5
+expect persistence-coarse-warns grep -q 'frames every 0.5 of strain, coarser than the 0.1' err.txt
+"$sim" -N 300 --strain 3 -q -o default-interval.h5
+check persistence-default-interval 0 "$analyze" persistence default-interval.h5 --from-strain 0
+expect persistence-default-no-warning bash -c '! grep -q coarser err.txt'
 # Structure: clusters and profiles, their JSON, their bad options, a stream on stdin.
 check clusters 0 "$analyze" clusters dense.h5 --bond lasting --duration 0.5 --labels --json
 expect clusters-json /usr/bin/python3 -c "
