@@ -290,6 +290,11 @@ def main(argv=None):
             axes[0].loglog([e["seconds"] for e in fitted], errors, marker="o", label=f"η = {eta}")
             for e, err in zip(fitted, errors):
                 axes[0].annotate(f"d/{round(1 / e['spacing'])}", (e["seconds"], err), fontsize=5)
+        # Labelled ticks at round values only: the automatic minor labels of a short log axis
+        # run into each other.
+        from matplotlib.ticker import LogLocator, NullFormatter
+        axes[0].xaxis.set_minor_formatter(NullFormatter())
+        axes[0].xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
         axes[0].set_xlabel("wall seconds (40 frames)")
         axes[0].set_ylabel("|L_c − L_c(d/32)| / L_c")
         axes[0].legend()
@@ -317,8 +322,12 @@ def main(argv=None):
     if frames:
         print("### Persistence: frame interval (N = 1000, I = 0.1, frames every 0.01 thinned)\n")
         rows = []
-        fig, axes = plt.subplots(1, 2, figsize=(7, 2.8))
-        for p in sorted(frames, key=lambda p: arg(p, "cohesion-number")):
+        fig, axes = plt.subplots(1, 2, figsize=(8, 3.2))
+        # One colour per interval (the same for both η), one line style per η.
+        intervals = sorted({e["interval"] for p in frames for e in p.get("frames", [])})
+        palette = plt.get_cmap("viridis")
+        colour_of = {v: palette(k / max(1, len(intervals) - 1)) for k, v in enumerate(intervals)}
+        for n, p in enumerate(sorted(frames, key=lambda p: arg(p, "cohesion-number"))):
             eta = arg(p, "cohesion-number")
             entries = p.get("frames", [])
             for e in entries:
@@ -327,7 +336,9 @@ def main(argv=None):
                              pm(fit["scale"], fit["scale_error"], 2) if fit["scale"] else
                              f"— ({fit['verdict']})", f"{fit.get('amplitude') or math.nan:.2f}",
                              f"{e['bytes'] / 1e6:.1f}", f"{e['seconds']:.2f}"])
-                axes[0].plot(e["D"], e["P"], lw=0.8, label=f"η = {eta:g}, ΔD = {e['interval']:g}")
+                axes[0].plot(e["D"], e["P"], lw=0.8, color=colour_of[e["interval"]], ls=("-", "--")[n % 2],
+                             label=f"ΔD = {e['interval']:g}" if n == 0 else None)
+            axes[0].plot([], [], color="k", ls=("-", "--")[n % 2], lw=0.8, label=f"η = {eta:g}")
             good = [e for e in entries if e["persistence_strain"]["scale"]]
             axes[1].errorbar([e["interval"] for e in good],
                              [e["persistence_strain"]["scale"] for e in good],
@@ -337,7 +348,7 @@ def main(argv=None):
         axes[0].set_yscale("log")
         axes[0].set_xlabel("D")
         axes[0].set_ylabel("P(D)")
-        axes[0].legend(fontsize=4)
+        axes[0].legend(fontsize=6, ncol=2)
         axes[1].set_xscale("log")
         axes[1].set_xlabel("frame interval (strain)")
         axes[1].set_ylabel("D_p")

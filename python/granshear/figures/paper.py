@@ -53,6 +53,43 @@ def eta_axis(ax):
     ax.set_xlabel("η")
 
 
+def spread_labels(ax, labels, log=False, gap=0.03):
+    """Writes labels (x, y, text, colour) at the right of x, moved apart vertically so that no two
+    are closer than `gap` of the axis height (in log y on a log axis), with a thin leader from
+    each line's end to its label."""
+    if not labels:
+        return
+    low, high = ax.get_ylim()
+    to = (lambda y: np.log(y)) if log else (lambda y: y)
+    back = (lambda v: np.exp(v)) if log else (lambda v: v)
+    span = to(high) - to(low)
+    order = sorted(labels, key=lambda item: item[1])
+    placed = []
+    for x, y, text, colour in order:
+        v = to(y)
+        if placed and v - placed[-1] < gap * span:
+            v = placed[-1] + gap * span
+        placed.append(v)
+    # Pushed past the top: shift the whole stack down, keeping the gaps.
+    excess = placed[-1] - (to(high) - 0.5 * gap * span)
+    if excess > 0:
+        placed = [v - excess for v in placed]
+    for (x, y, text, colour), v in zip(order, placed):
+        ax.annotate(text, (x, y), xytext=(x * 1.0 + 0.012 * np.diff(ax.get_xlim())[0], back(v)),
+                    textcoords="data", fontsize=5, color=colour, va="center",
+                    arrowprops=dict(arrowstyle="-", color=colour, lw=0.3, shrinkA=0, shrinkB=0))
+
+
+def log_ticks(ax, candidates=(0.2, 0.3, 0.4, 0.5, 0.7, 1, 1.5, 2, 3, 5)):
+    """Labelled ticks at round values on a log y axis that spans less than a decade."""
+    from matplotlib.ticker import FixedLocator, FormatStrFormatter, NullFormatter
+    low, high = ax.get_ylim()
+    ticks = [t for t in candidates if low <= t <= high]
+    ax.yaxis.set_major_locator(FixedLocator(ticks))
+    ax.yaxis.set_major_formatter(FormatStrFormatter("%g"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+
 def power_field(s, nx=320):
     """Rasterised power cells of a snapshot: the grain of smallest power distance |x - p|^2 - r^2
     at each grid point, Lees-Edwards images included."""
@@ -121,6 +158,7 @@ def figure_2(f, runs, etas, inertials, out):
     fig, (a, b, c) = plt.subplots(1, 3, figsize=(16, 5.4))
     colours = plt.get_cmap("viridis")
     no_fit = []
+    ends = {a: [], b: []}
     for k, e in enumerate(etas):
         sel = series(runs, eta=e)
         I = np.array([g.attrs["measured_inertial_number"] for _, g in sel])
@@ -149,12 +187,13 @@ def figure_2(f, runs, etas, inertials, out):
                 continue
             holds = "holds" in text
             ax.plot(xs, line(xs), lw=0.9 if holds else 0.6, ls="-" if holds else ":", color=colour)
-            ax.annotate(f"η={e:g}", (xs[-1], line(xs[-1])), fontsize=5, color=colour,
-                        xytext=(2, 0), textcoords="offset points", va="center")
+            ends[ax].append((xs[-1], line(xs[-1]), f"η={e:g}", colour))
     a.set(xlabel="I (measured)", ylabel="ν", title="(a) dilatancy law ν = ν_max − a I")
     b.set(xlabel="I (measured)", ylabel="μ*", title="(b) friction law μ* = μ*_min + b I", yscale="log")
+    log_ticks(b)
     for ax in (a, b):
-        ax.set_xlim(0, ax.get_xlim()[1] * 1.08)  # room for the lines' labels
+        ax.set_xlim(0, ax.get_xlim()[1] * 1.12)  # room for the lines' labels
+        spread_labels(ax, ends[ax], log=ax is b)
     handles, labels = a.get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=7, ncol=len(labels), loc="lower center", bbox_to_anchor=(0.5, 0.075),
                handletextpad=0.2, columnspacing=0.8, frameon=False)
@@ -203,6 +242,11 @@ def curves_and_scales(runs, inertials, out, name, group, x, y, xlabel, ylabel, s
         for piece, (X_, Y_, p_) in enumerate(zip(np.split(X, breaks), np.split(Y, breaks), np.split(positive, breaks))):
             if p_.all():
                 a.semilogy(X_, Y_, color=colour, label=f"η = {e:g}" if piece == 0 or not positive[0] else None)
+        # The fit A exp(−x / scale) over its range, where it holds.
+        fit = g[group].attrs
+        if bool(fit["holds"]):
+            xs = np.linspace(fit["range_min"], fit["range_max"], 30)
+            a.semilogy(xs, fit["amplitude"] * np.exp(-xs / fit["scale"]), color=colour, ls="--", lw=0.8)
     for i in inertials:
         sel = series(runs, inertial=i)
         holds = np.array([bool(g[group].attrs["holds"]) for _, g in sel])
@@ -220,8 +264,8 @@ def curves_and_scales(runs, inertials, out, name, group, x, y, xlabel, ylabel, s
     a.legend(fontsize=7)
     b.legend(fontsize=7)
     rejected = any(line.get_marker() == "x" for line in b.get_lines())
-    caption = ("(a) drawn where F > 0 on the log axis, each positive stretch on its own. "
-               if group == "correlation" else "") + ERROR_BAR_NOTE + (
+    caption = ("(a) drawn where F > 0 on the log axis, each positive stretch on its own; "
+               if group == "correlation" else "(a) ") + "dashed: the exponential fit over its range. " + ERROR_BAR_NOTE + (
         "; ×: fit rejected (not an exponential), drawn at 0" if rejected else "") + "."
     save(fig, out, name, caption=caption)
 
@@ -252,7 +296,18 @@ def figure_5(runs, inertials, out):
         ax.set_title(title, fontsize=9)
     axes[0].legend(fontsize=7)
     axes[0].set_ylabel("clusters of contacts lasting ≥ 1 strain")
-    save(fig, out, "fig5", caption=ERROR_BAR_NOTE + "; (d) a mean over the clusters' lifetimes, without error bars.")
+    # (d) has a point only where some tracked cluster was born and died within the frames.
+    empty = sorted({e for i, e, g in runs if not np.isfinite(g["clusters/size"].attrs["lifetime_size_weighted_mean"])})
+    missing = ""
+    if empty:
+        below = [e for e in empty if e < min((e2 for e2 in {e for _, e, _ in runs} if e2 not in empty), default=np.inf)]
+        missing = (f" (d) has no point at η ≤ {max(below):g}: no lasting cluster of ≥ 10 grains formed and "
+                   "broke up within the frames" if below else
+                   f" (d) has no point at η = {', '.join(f'{e:g}' for e in empty)}: no completed lifetime")
+        missing += " at some I." if any(np.isfinite(g["clusters/size"].attrs["lifetime_size_weighted_mean"])
+                                        for i, e, g in runs if e in empty) else "."
+    save(fig, out, "fig5", caption=ERROR_BAR_NOTE + "; (d) a mean over the clusters' lifetimes, without error bars."
+         + missing)
 
 
 def figure_6(runs, etas, inertials, out):

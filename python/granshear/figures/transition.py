@@ -140,9 +140,10 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
             name = os.path.basename(os.path.dirname(path))
             sets.append((name.replace("_", " "), path, markers.get(name, "P")))
     fig, axes = plt.subplots(2, 3, figsize=(15, 8))
-    quantities = (("L_c / d", lambda g: correlation_length(g)[0]),
-                  ("μ*", lambda g: g.attrs["effective_friction"][0]),
-                  ("void fraction", lambda g: g["voids"].attrs["void_fraction"][0]))
+    any_open = False
+    quantities = (("L_c / d", lambda g: correlation_length(g)[:2]),
+                  ("μ*", lambda g: g.attrs["effective_friction"][:2]),
+                  ("void fraction", lambda g: g["voids"].attrs["void_fraction"][:2]))
     for label, path, marker in sets:
         with Reduced(path) as f:
             # The campaign at I = 0.1 only, beside the run sets (all at I = 0.1).
@@ -153,15 +154,17 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
             ratio = np.array([work_of_separation(e, kk) for (i, e, _), kk in zip(runs, k)])
             steady = np.array([bool(g.attrs["steady"]) for _, _, g in runs])
             for column, (name, value) in enumerate(quantities):
-                y = np.array([value(g) for _, _, g in runs], dtype=float)
+                v = np.array([value(g) for _, _, g in runs], dtype=float)
+                y, err = v[:, 0], v[:, 1]
                 for row, x in ((0, eta), (1, ratio)):
                     ax = axes[row][column]
                     # Runs that are not steady are drawn open: measured, but not a steady state.
-                    line, = ax.plot(x[steady], y[steady], marker=marker,
-                                    ls="-" if "campaign" in label else "none", label=label)
+                    line = ax.errorbar(x[steady], y[steady], err[steady], marker=marker, capsize=2,
+                                       ls="-" if "campaign" in label else "none", label=label)[0]
                     if (~steady).any():
-                        ax.plot(x[~steady], y[~steady], marker=marker, ls="none", mfc="none",
-                                color=line.get_color())
+                        any_open = True
+                        ax.errorbar(x[~steady], y[~steady], err[~steady], marker=marker, ls="none",
+                                    mfc="none", capsize=2, color=line.get_color())
                 axes[0][column].set(ylabel=name)
                 axes[1][column].set(ylabel=name)
     for ax in axes[0]:
@@ -175,9 +178,10 @@ def figure_7(campaign_path, variant_dir, stiffness, out):
     axes[0][0].set_title("(a) against η, I = 0.1")
     axes[1][0].set_title("(b) against the work of separation W")
     axes[0][0].legend(fontsize=7)
-    axes[0][1].text(0.02, 0.92, "open: not steady (pressure not controlled)", transform=axes[0][1].transAxes,
-                    fontsize=7)
-    fig.tight_layout()
+    fig.text(0.01, 0.01, "Error bars: block-average standard errors (L_c: the fit's); where none shows, it is "
+             "smaller than the symbol." + (" Open symbols: runs that are not steady." if any_open else ""),
+             fontsize=7, va="bottom")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
     os.makedirs(out, exist_ok=True)
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(out, f"fig7.{ext}"), dpi=150)
