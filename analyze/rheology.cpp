@@ -134,6 +134,12 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     throw InputError(reader->source() + ": " + e.what());
   }
   r.source = reader->source();
+  // A run that ended early (a divergence, a damaged source) is no point of the laws, whatever
+  // its frames before the end show.
+  if (!reader->problem().empty()) {
+    r.steady = false;
+    r.verdict = "ended early (" + reader->problem() + "); " + r.verdict + " over the samples before";
+  }
   const double rate = shear_rate_of(reader->parameters());
   if (profile && path == "-") {
     r.flow_verdict = "unknown: a stream on stdin cannot be read again for the profile";

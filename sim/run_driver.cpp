@@ -364,6 +364,8 @@ void run(const RunRequest& request) {
     StreamReader reader(journal);
     ArchiveWriter out(output, reader.parameters());
     while (auto r = reader.next()) out.write(*r);
+    // A diverged run is kept, and says so: readers report it as incomplete (info, analyses).
+    if (!failure.empty()) out.note_incomplete(failure);
     out.close();
   }
   if (!request.summary.empty() && !to_stdout)

@@ -412,6 +412,13 @@ expect divergence-exit test $? -eq 1
 expect divergence-names-step grep -q 'diverged at step' div.err
 "$analyze" info diverged.h5 >div.txt 2>&1
 expect divergence-keeps-frames grep -q '^frames  *[1-9]' div.txt
+# ... and says that it stopped: info reports it incomplete with the step, rheology as ended early.
+expect divergence-recorded grep -q '^complete  *no: diverged at step [0-9]*:' div.txt
+check divergence-rheology 0 "$analyze" rheology diverged.h5 --json
+expect divergence-rheology-ended-early /usr/bin/python3 -c "
+import json, sys
+r = json.load(open('out.txt'))
+sys.exit(0 if not r['steady'] and r['verdict'].startswith('ended early (diverged at step') else 1)"
 
 # Nothing already written is lost (docs/reliability.md).
 "$sim" -N 150 --strain 0.1 --frame-every 0.02 -q -o keep.gs
