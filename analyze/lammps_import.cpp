@@ -236,16 +236,25 @@ class Importer {
     else
       throw InputError(where + ": no ITEM: TIME (dump_modify time yes); give --timestep");
     const double height = s.yhi - s.ylo;
-    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt, counted from the first snapshot: LAMMPS flips
-    // the tilt by ±L when it passes L/2, so a change between snapshots is taken as the nearest
-    // of its lattice-equivalents (a snapshot at least every L/2 of tilt).
+    // The strain ∫γ̇ dt = ∫dδ/H, from the tilt, counted from the first snapshot. The tilt is
+    // known only up to lattice-equivalents (LAMMPS flips it by ±L past L/2; our offset is kept
+    // in [−L/2, L/2)): of the changes between two snapshots that differ by multiples of L, the
+    // one nearest what the imposed shear rate gives over their time, γ̇ H Δt, whatever the
+    // interval. A change that stays a quarter of L from it cannot be placed: refused.
     if (m_snapshots > 0) {
-      double change = s.xy - m_tilt;
-      change -= m_length * std::round(change / m_length);
-      m_strain += change / (0.5 * (height + m_height));
+      const double raw = s.xy - m_tilt, mean_height = 0.5 * (height + m_height);
+      const double expected = reduced_shear_rate() * (f.time - m_time) * mean_height;
+      const double change = raw - m_length * std::round((raw - expected) / m_length);
+      if (!(std::abs(change - expected) < 0.25 * m_length))
+        throw InputError(where + ": the tilt changed by " + show(raw) + " (modulo L = " + show(m_length) +
+                         ") in a time " + show((f.time - m_time) * m_units.time) + " where the shear rate " +
+                         show(m_o.shear_rate) + " moves it by " + show(expected) +
+                         ": snapshots too sparse to follow the cell, or another --shear-rate");
+      m_strain += change / mean_height;
     }
     m_tilt = s.xy;
     m_height = height;
+    m_time = f.time;
     f.strain = m_strain;
     const double l = m_units.length;
     f.box = Box(m_length / l, height / l, s.xy / l);
@@ -331,7 +340,7 @@ class Importer {
   std::optional<AtomColumns> m_columns;
   std::optional<ContactColumns> m_contact_columns;
   ImportUnits m_units;
-  double m_length = NAN, m_tilt = 0.0, m_height = NAN, m_strain = 0.0;
+  double m_length = NAN, m_tilt = 0.0, m_height = NAN, m_strain = 0.0, m_time = 0.0;
   long m_snapshots = 0;
   std::vector<std::int64_t> m_ids;
   std::vector<double> m_radius;

@@ -194,6 +194,22 @@ wraps = int(np.sum(np.abs(np.diff(delta)) > L / 2))
 error = np.abs((got - got[0]) - (want - want[0])).max()
 print('offset wraps', wraps, 'largest strain difference', error)
 sys.exit(0 if wraps >= 3 and error < 1e-3 * want[-1] else 1)"
+# Our own export of frames every 0.5 of strain (the tilt moves by more than L/2 between them)
+# imports with the run's strain: the imposed shear rate places each change of the tilt; a
+# --shear-rate that cannot have made the run is refused, and nothing is written.
+"$sim" -N 300 --strain 6 --frame-every 0.5 -q -o sparse.h5
+"$analyze" export sparse.h5 -o sparse.dump --contacts sparse.contacts
+check import-sparse 0 "$analyze" import sparse.dump --contacts sparse.contacts --pressure 1 --shear-rate 0.1 -o sparse_back.h5
+expect import-sparse-strain /usr/bin/python3 -c "
+import h5py, numpy as np, sys
+a, b = h5py.File('sparse.h5'), h5py.File('sparse_back.h5')
+sa, sb = a['particles/disks/box/strain/value'][:], b['particles/disks/box/strain/value'][:]
+# (the tilt gives ∫dδ/H with H averaged over each interval: 0.003 off at strain 6 here, where H
+# halves between the first frames; it was -3.8 instead of 6 when the nearest image was taken)
+sys.exit(0 if len(sa) == len(sb) == 13 and sa[-1] > 5.9 and np.abs((sb - sb[0]) - (sa - sa[0])).max() < 0.01 else 1)"
+check import-wrong-rate 1 "$analyze" import sparse.dump --contacts sparse.contacts --pressure 1 --shear-rate 0.3 -o never_sparse.h5
+expect import-wrong-rate-says grep -q 'snapshots too sparse to follow the cell, or another --shear-rate' err.txt
+expect import-wrong-rate-wrote-nothing test ! -e never_sparse.h5
 # A gzipped dump (LAMMPS's dump custom/gz) imports as the plain one.
 gzip -c dump.lammps >dump.lammps.gz
 gzip -c dump.local >dump.local.gz
