@@ -8,6 +8,7 @@
 set -u
 sim=$1
 analyze=$2
+root=$(cd "$(dirname "$0")/.." && pwd)
 have_lammps=0; command -v lmp >/dev/null && have_lammps=1
 have_ase=0; /usr/bin/python3 -c "import ase.io" 2>/dev/null && have_ase=1
 have_mda=0; /usr/bin/python3 -c "import MDAnalysis" 2>/dev/null && have_mda=1
@@ -142,6 +143,33 @@ for k, ts in enumerate(u.trajectory):
                            [a[:2], b[:2]], tolerance=1e-4) and ts.data['step'] == step[k]
     ok = ok and (k == 2 or abs(ts.time - time[k]) < 1e-9)
 sys.exit(0 if ok else 1)"
+fi
+
+# A user whose runs outgrow one machine runs the scene in LAMMPS under MPI: the scene of
+# granshear lammps-scene on 2 ranks, imported, is the serial run again (to the round-off that
+# the ranks' other summation order leaves, growing with time: 1e-6 d over 3 dumps) with the
+# same contacts.
+if [ "$have_lammps" -eq 1 ] && command -v mpirun >/dev/null; then
+  "$sim" -N 600 --strain 3 --frame-every 1 --seed 1 -q -o prep.h5
+  dt=$(/usr/bin/python3 -c "import h5py; v = h5py.File('prep.h5')['parameters'].attrs['time_step_absolute']; print(v.decode() if isinstance(v, bytes) else v)")
+  every=$(/usr/bin/python3 -c "print(max(1, round(0.05 / 0.1 / $dt)))")
+  for ranks in 1 2; do
+    mkdir -p "mpi$ranks"
+    /usr/bin/python3 "$root/python/granshear" lammps-scene prep.h5 "mpi$ranks" $((every * 3)) --flow "$every"
+    mpirun --allow-run-as-root --oversubscribe -np "$ranks" lmp -in "mpi$ranks/in.flow" -log "mpi$ranks/log.lammps" -screen none
+    "$analyze" import "mpi$ranks/grains.dump" --contacts "mpi$ranks/contacts.dump" \
+      --contact-columns 'id1=c_pairs[1],id2=c_pairs[2],fx=c_forces[1]+c_forces[3],fy=c_forces[2]+c_forces[4]' \
+      --pressure 1 --shear-rate 0.1 --diameter 1 --mass 1 -o "mpi$ranks.h5" 2>/dev/null
+  done
+  expect lammps-mpi-ranks grep -q '1 by 2 by 1 MPI processor grid' mpi2/log.lammps
+  expect lammps-mpi-import /usr/bin/python3 -c "
+import h5py, numpy as np, sys
+a, b = h5py.File('mpi1.h5'), h5py.File('mpi2.h5')
+pa, pb = a['particles/disks/position/value'][:], b['particles/disks/position/value'][:]
+same = len(pa) == len(pb) == 4 and np.abs(pa - pb).max() < 1e-6
+same = same and (a['contacts/offset'][:] == b['contacts/offset'][:]).all()
+same = same and (a['contacts/pair'][:] == b['contacts/pair'][:]).all()
+sys.exit(0 if same else 1)"
 fi
 
 echo "exchange: $passed passed, $failed failed"
