@@ -249,7 +249,7 @@ void ArchiveWriter::write(const Frame& frame) {
     }
     {
       auto box = h5::open_group(f, std::string(schema::particles) + "/box");
-      h5::write_int_attribute(box.get(), "dimension", {2});
+      h5::write_int_scalar_attribute(box.get(), "dimension", 2);  // H5MD: Integer[], a scalar
       h5::write_string_array_attribute(box.get(), "boundary", {"periodic", "periodic"});
     }
     const std::int64_t zero = 0;

@@ -142,6 +142,13 @@ void write_int_attribute(hid_t loc, const std::string& name, const std::vector<i
   check(H5Awrite(attr.get(), H5T_NATIVE_INT, values.data()), "cannot write attribute " + name);
 }
 
+void write_int_scalar_attribute(hid_t loc, const std::string& name, int value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "cannot create space");
+  Handle attr(H5Acreate2(loc, name.c_str(), H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot create attribute " + name);
+  check(H5Awrite(attr.get(), H5T_NATIVE_INT, &value), "cannot write attribute " + name);
+}
+
 std::string read_string_attribute(hid_t loc, const std::string& name) {
   Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "missing attribute " + name);
   Handle type(H5Aget_type(attr.get()), H5Tclose, "cannot get type of attribute " + name);

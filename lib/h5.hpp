@@ -64,6 +64,8 @@ void write_string_attribute(hid_t loc, const std::string& name, const std::strin
 void write_string_array_attribute(hid_t loc, const std::string& name,
                                   const std::vector<std::string>& values);
 void write_int_attribute(hid_t loc, const std::string& name, const std::vector<int>& values);
+/// A scalar integer attribute (dataspace H5S_SCALAR, as H5MD's box `dimension`).
+void write_int_scalar_attribute(hid_t loc, const std::string& name, int value);
 std::string read_string_attribute(hid_t loc, const std::string& name);
 std::vector<int> read_int_attribute(hid_t loc, const std::string& name);
 /// Names of all attributes of loc, in creation order.

@@ -7,6 +7,7 @@ sim=$1
 analyze=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+here=$(cd "$(dirname "$0")" && pwd)
 cd "$work" || exit 1
 passed=0
 failed=0
@@ -70,6 +71,8 @@ expect no-partial-output test ! -e x.h5
 # A short run streamed through a pipe and packed; data on stdout only.
 "$sim" -N 200 --strain 0.2 --frame-every 0.1 -q -o - 2>sim.err | "$analyze" pack - -o piped.h5
 expect pipe-pack test -s piped.h5
+# The archive follows H5MD 1.1 as a generic reader checks it (tests/h5md_check.py, h5py).
+expect h5md-rules /usr/bin/python3 "$here/h5md_check.py" piped.h5
 expect pipe-quiet test ! -s sim.err
 check info-archive 0 "$analyze" info piped.h5 --json
 expect info-frames grep -q '"frames": 3' out.txt
