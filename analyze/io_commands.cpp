@@ -402,6 +402,10 @@ int import_run(int argc, char** argv) {
                                    : " and " + o.contacts)
             << " into " << o.output << "\nunits: d = " << show(u.length) << ", m = " << show(u.mass)
             << ", sqrt(m/P) = " << show(u.time) << "; I = " << show(s.inertial_number) << "\n";
+  if (s.normal_only)
+    std::cerr << "gs-analyze: note: " << o.contacts << ": the normal force only (no tangential force): "
+              << "the network and the normal part of the stress are real; the analyses that need the "
+                 "tangential part (rheology's mu*, the network's tangential parts) refuse or say so\n";
   if (std::abs(s.measured_inertial_number / s.inertial_number - 1.0) > 0.01)
     std::cerr << "gs-analyze: warning: " << o.input << ": the tilt gives a mean shear rate of "
               << brief(s.measured_inertial_number / u.time) << ", not the " << show(o.shear_rate)

@@ -66,6 +66,9 @@ struct AtomColumns {
 struct ContactColumns {
   int id1 = -1, id2 = -1, fn = -1, ft = -1, overlap = -1;
   std::vector<int> fx, fy;
+  /// The dump holds the normal force only (LAMMPS's `compute pair/local dist force`, or fn
+  /// without ft): the tangential force is absent and imported as 0, and the run says so.
+  bool normal_only = false;
 
   ContactColumns(const DumpSnapshot& s, const std::string& spec, const std::string& where) {
     std::unordered_map<std::string, std::string> chosen;
@@ -76,8 +79,8 @@ struct ContactColumns {
       if (equals == std::string::npos || equals + 1 == item.size())
         throw UsageError("--contact-columns: '" + item + "' is not ROLE=COLUMN[+COLUMN...]");
       if (role != "id1" && role != "id2" && role != "fn" && role != "ft" && role != "fx" && role != "fy" &&
-          role != "overlap")
-        throw UsageError("--contact-columns: unknown role '" + role + "' (id1 id2 fn ft fx fy overlap)");
+          role != "overlap" && role != "force")
+        throw UsageError("--contact-columns: unknown role '" + role + "' (id1 id2 fn ft fx fy force overlap)");
       chosen[role] = item.substr(equals + 1);
     }
     auto columns_of = [&](const std::string& role, std::initializer_list<const char*> defaults) {
@@ -108,11 +111,15 @@ struct ContactColumns {
     ft = single("ft", {"ft"});
     fx = columns_of("fx", {"fx"});
     fy = columns_of("fy", {"fy"});
+    // pair/local's `force`: the force between the pair, positive repulsive, i.e. f_n.
+    if (const int force = single("force", {"force"}); force >= 0 && fn < 0) fn = force;
     overlap = single("overlap", {"overlap"});
     const bool polar = fn >= 0 && ft >= 0, cartesian = !fx.empty() && !fy.empty();
-    if (!polar && !cartesian)
-      throw InputError(where + ": no contact force (columns fn ft, or fx fy: the force on id1 from id2; "
-                               "or --contact-columns fx=...,fy=...)");
+    normal_only = !polar && !cartesian && fn >= 0;
+    if (!polar && !cartesian && !normal_only)
+      throw InputError(where + ": no contact force (columns fn ft, or fx fy: the force on id1 from id2, or "
+                               "the normal force alone: pair/local's force; or --contact-columns fx=...,fy=... "
+                               "or force=...)");
     if (polar && cartesian) fx.clear(), fy.clear();  // our own convention first
   }
 };
@@ -197,7 +204,7 @@ class Importer {
       double fn, ft;
       if (c.fn >= 0) {
         fn = s.at(r, c.fn) / force;
-        ft = s.at(r, c.ft) / force;
+        ft = c.normal_only ? 0.0 : s.at(r, c.ft) / force;
       } else {
         // Force on b from a = −(force on a from b); n points from a to b, t = perp(n). Swapping
         // a and b below flips n and t together, so f_n and f_t keep their values.
@@ -220,6 +227,13 @@ class Importer {
   }
 
   long snapshots() const { return m_snapshots; }
+  /// Whether the contact dump carried the normal force only (known once a contact snapshot
+  /// was read, or peeked with contact_columns()).
+  bool normal_only() const { return m_contact_columns && m_contact_columns->normal_only; }
+  /// Reads the contact dump's columns from its first snapshot, before any frame.
+  void contact_columns(const DumpSnapshot& s, const std::string& where) {
+    if (!m_contact_columns) m_contact_columns.emplace(s, m_o.contact_columns, where);
+  }
   double strain() const { return m_strain; }
 
  private:
@@ -370,6 +384,16 @@ ImportSummary import_lammps(const LammpsImport& o, const std::string& command_li
   if (!atoms.next(snapshot)) throw InputError(o.input + ": no snapshot (not a LAMMPS text dump?)");
   Importer importer(o, atoms);
   importer.start(snapshot);
+  // The contact dump's first snapshot tells whether its tangential force is there, which the
+  // run's parameters must say before any frame is written.
+  bool have_local = false;
+  if (contacts) {
+    if (!contacts->next(local))
+      throw InputError(o.contacts + ": ends at snapshot " + std::to_string(contacts->count()) +
+                       " where the atom dump has step " + std::to_string(snapshot.step));
+    importer.contact_columns(local, contacts->where(local));
+    have_local = true;
+  }
   ImportSummary summary;
   summary.units = importer.units();
   summary.grains = snapshot.rows;
@@ -388,15 +412,17 @@ ImportSummary import_lammps(const LammpsImport& o, const std::string& command_li
       {"import_time_unit", show(u.time)},
       {"import_pressure", show(o.pressure)},
       {"import_shear_rate", show(o.shear_rate)},
+      {"import_tangential_force", !contacts ? "none" : importer.normal_only() ? "absent" : "present"},
   };
   auto writer = open_writer(o.output, format_for(o.output), parameters);
   double first_time = NAN, last_time = NAN, first_strain = NAN;
   do {
     Frame f = importer.frame(snapshot);
     if (contacts) {
-      if (!contacts->next(local))
+      if (!have_local && !contacts->next(local))
         throw InputError(o.contacts + ": ends at snapshot " + std::to_string(contacts->count()) +
                          " where the atom dump has step " + std::to_string(f.step));
+      have_local = false;
       importer.add_contacts(f, local, contacts->where(local));
     }
     try {
@@ -413,6 +439,7 @@ ImportSummary import_lammps(const LammpsImport& o, const std::string& command_li
     throw InputError(contacts->where(local) + ": past the atom dump's last snapshot");
   writer->close();
   summary.snapshots = importer.snapshots();
+  summary.normal_only = importer.normal_only();
   if (summary.snapshots > 1)
     summary.measured_inertial_number = (importer.strain() - first_strain) / (last_time - first_time);
   return summary;

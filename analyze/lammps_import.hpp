@@ -35,6 +35,9 @@ struct ImportSummary {
   ImportUnits units;
   double inertial_number = NAN;           ///< the imposed γ̇ in reduced units
   double measured_inertial_number = NAN;  ///< the mean rate the tilt gives (NaN for one snapshot)
+  /// The contact dump had the normal force only: tangential forces imported as 0, the run's
+  /// /parameters import_tangential_force = absent.
+  bool normal_only = false;
 };
 
 /// Reads the dumps and writes the trajectory (nothing under the output's name unless complete).

@@ -94,7 +94,14 @@ int network(int argc, char** argv) {
       throw InputError(reader->source() + ": its parameters give no inertial_number; pass --shear-rate");
   }
   std::string limit_basis;
-  const FrictionLimit limit = friction_limit(reader->parameters(), vm, limit_basis);
+  FrictionLimit limit = friction_limit(reader->parameters(), vm, limit_basis);
+  const bool normal_only = tangential_forces_absent(reader->parameters());
+  if (normal_only) {
+    limit = FrictionLimit{};
+    limit_basis = "none: the run was imported with the normal force only";
+    std::cerr << "gs-analyze: note: " << reader->source() << ": imported with the normal contact force "
+              << "only: the tangential parts and a_t read 0, the mobilisation is not measured\n";
+  }
   NetworkAnalysis analysis(rate, limit, o);
   const unsigned workers = worker_count(threads);
   // Which frames get g(r): every rdf_every-th wanted one, chosen in the trajectory's order
@@ -151,6 +158,7 @@ int network(int argc, char** argv) {
         .text("frames_from", start.basis)
         .integer("frames_without_contacts", static_cast<long long>(without_contacts))
         .text("friction_law", limit_basis)
+        .text("tangential_force", normal_only ? "absent" : "present")
         .object("sigma_yy", estimate(s.pressure))
         .object("mu", estimate(s.mu))
         .object("stress_parts", parts)

@@ -112,8 +112,17 @@ AnalysisStart analysis_start(const std::string& input, bool given, double strain
   }
 }
 
+bool tangential_forces_absent(const Parameters& p) {
+  const auto it = p.find("import_tangential_force");
+  return it != p.end() && it->second == "absent";
+}
+
 Rheology measure_rheology(const std::string& path, bool profile) {
   auto reader = open_reader(path);
+  if (tangential_forces_absent(reader->parameters()))
+    throw InputError(reader->source() + ": imported with the normal contact force only "
+                     "(import_tangential_force = absent): sigma_xy and mu* need the tangential force too; "
+                     "dump the pair forces' components (compute pair/local fx fy, --contact-columns)");
   std::vector<Observables> o;
   if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
     o = archive->observables();  // an archive keeps them apart: no frame needs decoding

@@ -213,6 +213,18 @@ sys.exit(0 if len(sa) == len(sb) == 13 and sa[-1] > 5.9 and np.abs((sb - sb[0]) 
 check import-wrong-rate 1 "$analyze" import sparse.dump --contacts sparse.contacts --pressure 1 --shear-rate 0.3 -o never_sparse.h5
 expect import-wrong-rate-says grep -q 'snapshots too sparse to follow the cell, or another --shear-rate' err.txt
 expect import-wrong-rate-wrote-nothing test ! -e never_sparse.h5
+# A contact dump as LAMMPS users write it, compute pair/local dist force (the normal force only)
+# with property/local patom1 patom2: imported, said so; rheology refuses (mu* needs the
+# tangential force), the network runs and names the absence.
+awk '/^ITEM: ENTRIES/{print "ITEM: ENTRIES c_ids[1] c_ids[2] c_pl[1] c_pl[2]"; e=1; next} /^ITEM:/{e=0} e{print $2, $3, 1.0, $4; next} {print}' \
+  sparse.contacts >sparse.normal
+check import-normal-only 0 "$analyze" import sparse.dump --contacts sparse.normal --pressure 1 --shear-rate 0.1 \
+  --contact-columns 'id1=c_ids[1],id2=c_ids[2],force=c_pl[2]' -o normal_only.h5
+expect import-normal-only-says grep -q 'the normal force only (no tangential force)' err.txt
+check rheology-normal-only 1 "$analyze" rheology normal_only.h5
+expect rheology-normal-only-says grep -q 'imported with the normal contact force only' err.txt
+check network-normal-only 0 "$analyze" network normal_only.h5 --from-strain 3 --json
+expect network-normal-only-json grep -q '"tangential_force": "absent"' out.txt
 # A gzipped dump (LAMMPS's dump custom/gz) imports as the plain one.
 gzip -c dump.lammps >dump.lammps.gz
 gzip -c dump.local >dump.local.gz
