@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "archive.hpp"
+#include "best_of.hpp"
 #include "cli.hpp"
 #include "clusters.hpp"
 #include "correlation.hpp"
@@ -34,16 +35,7 @@ namespace {
 using namespace gs;
 using Clock = std::chrono::steady_clock;
 
-/// Best time of `rounds` calls of f, in seconds (the least disturbed by the machine's noise).
-double best_of(int rounds, const std::function<void()>& f) {
-  double best = 1e300;
-  for (int r = 0; r < rounds; ++r) {
-    const auto start = Clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
-  }
-  return best;
-}
+using bench::best_of;
 
 /// `copies` frames: the frame at successive steps and strains (the same grains and contacts).
 std::vector<Frame> series(const Frame& frame, int copies) {

@@ -14,23 +14,15 @@
 #include <vector>
 
 #include "archive.hpp"
+#include "best_of.hpp"
 #include "network.hpp"
 #include "rheology.hpp"
 
 namespace {
 
 using namespace gs;
-using Clock = std::chrono::steady_clock;
 
-double best_of(int rounds, const std::function<void()>& f) {
-  double best = 1e300;
-  for (int r = 0; r < rounds; ++r) {
-    const auto start = Clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
-  }
-  return best;
-}
+using bench::best_of;
 
 }  // namespace
 
