@@ -180,6 +180,7 @@ int tessellate(int argc, char** argv) {
   };
   std::size_t frames = 0, hidden = 0;
   double worst_error = 0.0, mean_nu = 0.0, min_nu = INFINITY, max_nu = 0.0, used_margin = margin;
+  FrameProgress progress(*reader);
   map_frames<Cells>(
       *reader, workers,
       [&](Frame& frame, unsigned worker) {
@@ -187,6 +188,7 @@ int tessellate(int argc, char** argv) {
         return Cells{t.solid_fractions(), t.hidden_count(), t.area_error(), t.used_margin()};
       },
       [&](Record& record, std::optional<Cells>& cells) {
+        progress.tick(record);
         if (cells) {
           auto& frame = std::get<Frame>(record);
           ++frames;
@@ -284,6 +286,7 @@ int correlate(int argc, char** argv) {
     std::optional<SolidFractionCorrelation::Terms> grid;
   };
   double first_strain = NAN, last_strain = NAN;
+  FrameProgress progress(*reader);
   map_frames<Terms>(
       *reader, workers,
       [&](Frame& frame, unsigned worker) {
@@ -304,6 +307,7 @@ int correlate(int argc, char** argv) {
         return t;
       },
       [&](Record& record, std::optional<Terms>& t) {
+        progress.tick(record);
         if (t && t->grains) pairs->add(*t->grains);
         if (t && t->grid) field->add(*t->grid);
         if (const auto* f = std::get_if<Frame>(&record); f && t) {

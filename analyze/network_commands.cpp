@@ -109,6 +109,7 @@ int network(int argc, char** argv) {
   std::mutex rdf_lock;
   std::set<std::int64_t> rdf_steps;
   std::size_t wanted = 0, without_contacts = 0;
+  FrameProgress progress(*reader);
   map_frames<NetworkFrame>(
       *reader, workers,
       [&](Frame& frame, unsigned) {
@@ -124,7 +125,8 @@ int network(int argc, char** argv) {
           throw InputError(reader->source() + ": " + e.what());
         }
       },
-      [&](Record&, std::optional<NetworkFrame>& found) {
+      [&](Record& record, std::optional<NetworkFrame>& found) {
+        progress.tick(record);
         if (found && found->contacts == 0) ++without_contacts;
         else if (found) analysis.add(std::move(*found));
       },

@@ -93,6 +93,7 @@ int clusters(int argc, char** argv) {
     std::optional<PeriodicComponents> network;
     std::optional<VoidRegions::Found> voids;
   };
+  FrameProgress progress(*reader);
   map_frames<Found>(
       *reader, workers,
       [&](Frame& frame, unsigned worker) {
@@ -101,6 +102,7 @@ int clusters(int argc, char** argv) {
         return found;
       },
       [&](Record& record, std::optional<Found>& found) {
+        progress.tick(record);
         if (!found) {
           // A frame before the start: history for the lasting bonds.
           if (const auto* frame = std::get_if<Frame>(&record)) clusters.prime(*frame);

@@ -42,6 +42,12 @@ if command -v script >/dev/null; then
   expect progress-quiet test ! -s bar-quiet.txt
   "$sim" -N 200 --strain 0.5 -o bar.gs 2>bar-redirected.txt
   expect progress-not-into-a-file test ! -s bar-redirected.txt
+  # ... and so do the commands that go through a run's frames.
+  "$sim" -N 200 --strain 1 -q -o bar.h5
+  script -qfec "$analyze tessellate bar.h5 -o bar-tess.h5" /dev/null >tess-bar.txt 2>&1
+  expect progress-analyze-terminal grep -q 'frame 11/11' tess-bar.txt
+  "$analyze" tessellate bar.h5 -o bar-tess2.h5 >/dev/null 2>tess-redirected.txt
+  expect progress-analyze-not-into-a-file test ! -s tess-redirected.txt
 fi
 # --help on every command, on stdout, exit 0.
 check sim-help 0 "$sim" --help

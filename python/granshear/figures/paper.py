@@ -15,6 +15,7 @@ Fig. 6: state diagram in (I, eta): homogeneous, clustered, localised, fractured.
 """
 import argparse
 import os
+import sys
 
 import matplotlib
 
@@ -335,12 +336,22 @@ def main(argv=None):
     args = parser.parse_args(argv)
     out = args.out
     os.makedirs(out, exist_ok=True)
+    # Progress for a person watching (stderr a terminal): the figure being drawn.
+    watching = sys.stderr.isatty()
+
+    def drawing(n):
+        if watching:
+            print(f"\rdrawing Fig. {n} of 6", end="" if n < 6 else "\n", file=sys.stderr, flush=True)
+
     with Reduced(args.reduced) as f:
         runs = f.runs()
         etas = f.etas()
         inertials = f.inertials()
+        drawing(1)
         figure_1(f, out)
+        drawing(2)
         figure_2(f, runs, etas, inertials, out)
+        drawing(3)
         curves_and_scales(runs, inertials, out, "fig3", "correlation", "R", "F", "R / d", "F(R)",
                           "L_c / d", "correlation length", reference_line=1.0)
 
@@ -354,9 +365,12 @@ def main(argv=None):
             ax.set(ylabel="D at which P = 1/e", title="(c) persistence with the first drop")
             ax.legend(fontsize=7)
 
+        drawing(4)
         curves_and_scales(runs, inertials, out, "fig4", "persistence", "D", "P", "D = γ̇T", "P(D)",
                           "D_p", "tail decay strain", extra=one_over_e)
+        drawing(5)
         figure_5(runs, inertials, out)
+        drawing(6)
         figure_6(runs, etas, inertials, out)
     print("figures written to", out)
 
