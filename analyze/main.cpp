@@ -47,14 +47,18 @@ int main(int argc, char** argv) {
     return gs::exit_usage;
   }
   const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
-    usage(std::cout);
-    return gs::exit_ok;
-  }
-  if (name == "--version") {
-    std::cout << "gs-analyze (granshear) " << gs::granshear_version << "\n";
-    return gs::exit_ok;
-  }
+  // Through run_command, as every other output: a help that cannot reach stdout (a full
+  // disk, a closed pipe) is a failure, not a success.
+  if (name == "--help" || name == "-h" || name == "help")
+    return gs::run_command("gs-analyze", [] {
+      usage(std::cout);
+      return gs::exit_ok;
+    });
+  if (name == "--version")
+    return gs::run_command("gs-analyze", [] {
+      std::cout << "gs-analyze (granshear) " << gs::granshear_version << "\n";
+      return gs::exit_ok;
+    });
   for (const auto& c : commands)
     if (name == c.name)
       return gs::run_command("gs-analyze " + name, [&] { return c.run(argc - 1, argv + 1); });

@@ -29,7 +29,11 @@ std::unique_ptr<TrajectoryReader> open_reader(const std::string& path) {
   if (!file) throw InputError("cannot open " + path + ": " + std::strerror(errno));
   unsigned char magic[8] = {};
   const std::size_t got = std::fread(magic, 1, 8, file);
+  const bool failed = std::ferror(file) != 0;
+  const int error = errno;
   std::fclose(file);
+  // A directory opens for reading on Linux and fails at the first read (EISDIR).
+  if (failed) throw InputError("cannot read " + path + ": " + std::strerror(error));
   if (got == 0) throw InputError(path + ": empty file");
   static constexpr unsigned char hdf5_signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
   if (got == 8 && std::memcmp(magic, hdf5_signature, 8) == 0)

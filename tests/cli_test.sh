@@ -33,6 +33,10 @@ expect() {  # expect NAME CONDITION...
   if "$@"; then passed=$((passed + 1)); else echo "FAIL $name"; failed=$((failed + 1)); fi
 }
 
+# A directory is not a run: the reason, not "empty file".
+mkdir -p a_directory
+check info-directory 1 "$analyze" info a_directory
+expect info-directory-says grep -q 'cannot read a_directory: Is a directory' err.txt
 # The progress bar is drawn for a person: under a pseudo-terminal, not with -q, never into a
 # file or a pipe.
 if command -v script >/dev/null; then
@@ -474,6 +478,8 @@ expect sim-onto-init-keeps cmp -s keep.gs keep.orig
 if [ -e /dev/full ]; then
   check info-to-full-stdout 1 sh -c "\"$analyze\" info keep.h5 >/dev/full"
   check cat-to-full-stdout 1 sh -c "\"$analyze\" cat keep.h5 >/dev/full"
+  check help-to-full-stdout 1 sh -c "\"$analyze\" --help >/dev/full"
+  check version-to-full-stdout 1 sh -c "\"$analyze\" --version >/dev/full"
 fi
 check huge-strain 2 "$sim" -N 150 --strain 1e300 -o huge.gs
 check tiny-inertial 2 "$sim" -N 150 -I 1e-300 -o tiny.gs
