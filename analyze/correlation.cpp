@@ -59,6 +59,8 @@ SolidFractionCorrelation::SolidFractionCorrelation(double spacing, double max_ra
     : m_spacing(spacing), m_max_radius(max_radius), m_method(method) {
   if (!(spacing > 0)) throw UsageError("--spacing must be > 0; got " + show(spacing));
   if (!(max_radius > spacing)) throw UsageError("--max-radius must exceed the spacing; got " + show(max_radius));
+  if (!(max_radius / spacing <= 1e6))
+    throw UsageError("--max-radius " + show(max_radius) + " over --spacing " + show(spacing) + " makes more than 10^6 bins");
   const auto bins = static_cast<std::size_t>(std::ceil(max_radius / spacing)) + 1;
   for (auto* v : {&m_sum, &m_count, &m_sum_x, &m_count_x, &m_sum_y, &m_count_y}) v->assign(bins, 0.0);
 }
@@ -69,6 +71,13 @@ SolidFractionCorrelation::Terms SolidFractionCorrelation::terms(const Frame& fra
                                                                const std::function<double(Vec2)>& field) {
   const Box& box = frame.box;
   if (!m_plans) {
+    // Bounded before anything is allocated: 2^26 cells (half a GiB a field) is far beyond what
+    // d/32, the finest spacing that still changes L_c (docs/accuracy.md), asks of 10^6 grains.
+    const double wanted = (box.length() / m_spacing) * (box.height() / m_spacing);
+    if (!(wanted <= double(1 << 26)))
+      throw InputError("frame at step " + std::to_string(frame.step) + ": --spacing " + show(m_spacing) +
+                       " makes a grid of " + show(wanted) + " cells over the cell " + show(box.length()) +
+                       " x " + show(box.height()) + ", more than 2^26");
     m_nx = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(box.length() / m_spacing)));
     m_ny = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(box.height() / m_spacing)));
     m_plans = std::make_unique<Plans>(m_nx, m_ny);
@@ -187,6 +196,8 @@ ExponentialFit SolidFractionCorrelation::fit(double fit_min, double floor) const
 GrainCorrelation::GrainCorrelation(double bin, double max_radius) : m_bin(bin), m_max_radius(max_radius) {
   if (!(bin > 0)) throw UsageError("--spacing (the distance bin) must be > 0; got " + show(bin));
   if (!(max_radius > bin)) throw UsageError("--max-radius must exceed the bin; got " + show(max_radius));
+  if (!(max_radius / bin <= 1e6))
+    throw UsageError("--max-radius " + show(max_radius) + " over the bin " + show(bin) + " makes more than 10^6 bins");
   const auto bins = static_cast<std::size_t>(std::ceil(max_radius / bin));
   m_sum.assign(bins, 0.0);
   m_count.assign(bins, 0.0);

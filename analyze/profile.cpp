@@ -41,6 +41,7 @@ FlowProfile::FlowProfile(double shear_rate, Options options) : m_rate(shear_rate
     throw UsageError("localisation threshold must be > 0; got " + show(options.localised_above));
   if (!(options.fractured_below > 0 && options.fractured_below < 1))
     throw UsageError("fracture threshold must be a ratio in (0, 1); got " + show(options.fractured_below));
+  if (options.bins > 1000000) throw UsageError("--bins must be at most 10^6 (0: automatic); got " + std::to_string(options.bins));
 }
 
 std::vector<double> FlowProfile::centres() const {
@@ -62,6 +63,12 @@ void FlowProfile::add(const Frame& frame) {
   if (m_window.frames && frame.strain - m_window.first >= m_options.window * (1 - 1e-9)) close_window();
   const std::size_t bins = m_bins;
   const double dy = height / double(bins);
+  // A bin thinner than a grain counts grains, not a flow: its profile fluctuates from bin to bin
+  // and the verdict would call a homogeneous flow banded.
+  if (dy < 1.0)
+    throw InputError("frame at step " + std::to_string(frame.step) + ": --bins " + std::to_string(bins) +
+                     " makes bins of H/" + std::to_string(bins) + " = " + show(dy) +
+                     " d, thinner than a grain (at least 1 d; the default is about 4 d)");
   const double scale = 1.0 / (m_rate * height);  // velocities in units of γ̇ H
   std::vector<double> mass(bins, 0.0), momentum(bins, 0.0), area(bins, 0.0), sxy(bins, 0.0), syy(bins, 0.0);
   auto bin_of = [&](double y) {

@@ -53,7 +53,7 @@ int clusters(int argc, char** argv) {
   po::options_description options("options");
   std::string input, rule_name = "contact";
   double duration = 1.0, threshold = 0.5, from_strain = 0.0, margin = 0.0;
-  std::size_t tracked = 10;
+  long tracked = 10;
   long threads = 0;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
       "bond", po::value(&rule_name)->default_value("contact"),
@@ -80,9 +80,11 @@ int clusters(int argc, char** argv) {
              options, positional, vm))
     return exit_ok;
   const BondRule rule = parse_bond_rule(rule_name);
+  if (tracked < 2 || tracked > (1L << 31))
+    throw UsageError("--tracked-size must be a number of grains in [2, 2^31]; got " + std::to_string(tracked));
   const double start = analysis_start(input, vm.count("from-strain") > 0, from_strain).strain;
   const bool voids = !vm.count("no-voids");
-  ContactClusters clusters(rule, duration, tracked);
+  ContactClusters clusters(rule, duration, static_cast<std::size_t>(tracked));
   VoidRegions regions(threshold);
   const unsigned workers = worker_count(threads);
   TessellationPool pool(margin, workers);
@@ -238,9 +240,10 @@ int profile(int argc, char** argv) {
   po::options_description options("options");
   std::string input;
   double from_strain = 0.0, rate = 0.0;
+  long bins = 0;
   FlowProfile::Options o;
   options.add_options()("input", po::value(&input)->required(), "archive or stream ('-' = stdin)")(
-      "bins", po::value(&o.bins)->default_value(0), "bins across the cell (0: about 4 d each)")(
+      "bins", po::value(&bins)->default_value(0), "bins across the cell (0: about 4 d each; each at least 1 d)")(
       "window", po::value(&o.window)->default_value(2.0), "strain of each verdict window")(
       "localised-above", po::value(&o.localised_above)->default_value(0.5),
       "localisation index (RMS of local/imposed shear rate - 1) of a banded window")(
@@ -259,6 +262,8 @@ int profile(int argc, char** argv) {
                          "(a loose layer along the whole cell).",
              options, positional, vm))
     return exit_ok;
+  if (bins < 0 || bins > 1000000) throw UsageError("--bins must be in [0, 10^6] (0: automatic); got " + std::to_string(bins));
+  o.bins = static_cast<std::size_t>(bins);
   const double start = analysis_start(input, vm.count("from-strain") > 0, from_strain).strain;
   auto reader = open_reader(input);
   if (!vm.count("shear-rate")) {

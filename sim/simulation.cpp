@@ -53,7 +53,13 @@ void Simulation::initialise_derived() {
   const double max_radius = *std::max_element(m_grains.radius.begin(), m_grains.radius.end());
   const double reach = 2.0 * max_radius + m_parameters.skin;
   m_list = NeighbourList(m_parameters.skin, reach);
-  if (!(3.0 * reach <= m_box.length()) || !(3.0 * reach <= m_box.height()))
+  const bool fits = 3.0 * reach <= m_box.length() && 3.0 * reach <= m_box.height();
+  // A skin beyond the grains' own size is what a too small cell then comes from: name it.
+  if (!fits && m_parameters.skin > 2.0 * max_radius)
+    throw ParameterError("skin", "a skin of " + show(m_parameters.skin) + " makes the neighbour search need 3 (d_max + skin) = " +
+                                     show(3.0 * reach) + " each way, more than the cell " + show(m_box.length()) + " x " +
+                                     show(m_box.height()) + " (the default skin is 0.3 d)");
+  if (!fits)
     throw ParameterError("grains", "the cell " + show(m_box.length()) + " x " + show(m_box.height()) +
                                        " is too small for the neighbour search (needs 3 (d_max + skin) = " +
                                        show(3.0 * reach) + " each way); more grains are needed");

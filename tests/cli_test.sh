@@ -371,6 +371,17 @@ sys.exit(0 if len(g) == 5 and abs(sum(g) / 5 - 1) < 1e-9 and p['state'] in ('hom
 "$sim" -N 300 --strain 1 --frame-every 0.1 -q -o - | "$analyze" profile - --json >pipe-profile.json
 expect profile-from-stdin grep -q '"state"' pipe-profile.json
 check profile-bad-window 2 "$analyze" profile dense.h5 --window 0
+# Sizes bounded before anything is allocated, resolutions the data cannot support refused.
+check profile-negative-bins 2 "$analyze" profile dense.h5 --bins -1
+expect profile-negative-bins-says grep -q -- '--bins must be in \[0, 10^6\] (0: automatic); got -1' err.txt
+check profile-huge-bins 2 "$analyze" profile dense.h5 --bins 2147483648
+check profile-bins-finer-than-a-grain 1 "$analyze" profile dense.h5 --bins 100
+expect profile-bins-finer-says grep -q 'thinner than a grain' err.txt
+check clusters-negative-tracked 2 "$analyze" clusters dense.h5 --tracked-size -1
+check correlate-tiny-spacing 2 "$analyze" correlate dense.h5 --spacing 1e-20
+check correlate-huge-radius 2 "$analyze" correlate dense.h5 --max-radius 1e19
+check correlate-huge-grid 1 "$analyze" correlate dense.h5 --spacing 1e-4 --max-radius 0.01
+expect correlate-huge-grid-says grep -q 'more than 2^26' err.txt
 # The contact network: its parts add up to the stress it reports, on an archive and a stream,
 # and the same on 1 and 2 threads; bad options and frames without contacts are one line.
 check network 0 "$analyze" network dense.h5 --json
@@ -482,6 +493,8 @@ if [ -e /dev/full ]; then
   check version-to-full-stdout 1 sh -c "\"$analyze\" --version >/dev/full"
 fi
 check huge-strain 2 "$sim" -N 150 --strain 1e300 -o huge.gs
+check huge-skin 2 "$sim" -N 200 --skin 1e19 -o never.gs
+expect huge-skin-names-skin grep -q -- '--skin: a skin of 1e+19' err.txt
 check tiny-inertial 2 "$sim" -N 150 -I 1e-300 -o tiny.gs
 check tiny-time-step 2 "$sim" -N 150 --time-step 1e-300 -o tiny.gs
 check huge-inertial 2 "$sim" -N 150 -I 1e300 -o tiny.gs
