@@ -158,6 +158,12 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   for (Tensor* t : {&out.contact, &out.normal_compressive, &out.normal_tensile, &out.tangential_compressive,
                     &out.tangential_tensile, &out.strong, &out.weak})
     *t = scaled(*t, 1.0 / area);
+  out.fabric_sum = fabric;
+  out.normal_sum = chi_n;
+  out.tangential_sum = chi_t;
+  out.branch_sum = chi_l;
+  out.normal_force_sum = sum_fn;
+  out.branch_length_sum = sum_l;
   // Anisotropies (NetworkAnalysis): the fabric's trace is the number of contacts.
   out.fabric = deviator(fabric, double(m));
   const Anisotropy forces = deviator(chi_n, sum_fn), with_tangential = deviator(chi_n + chi_t, sum_fn);
@@ -178,6 +184,7 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   std::size_t between = 0;
   for (std::size_t e = 0; e < m; ++e) between += degree[c.i[e]] >= 2 && degree[c.j[e]] >= 2;
   for (std::size_t k = 0; k < n; ++k) out.rattlers += degree[k] < 2;
+  out.contacts_between = between;
   out.coordination = 2.0 * double(m) / double(n);
   out.coordination_without_rattlers = n > out.rattlers ? 2.0 * double(between) / double(n - out.rattlers) : 0.0;
   // g(r): pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
@@ -206,70 +213,164 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
 
 void NetworkAnalysis::add(NetworkFrame frame) { m_frames.push_back(std::move(frame)); }
 
+namespace {
+
+/// What frames add up to: the totals behind every estimate of the summary.
+struct Totals {
+  Tensor kinetic{}, contact{}, normal_compressive{}, normal_tensile{}, tangential_compressive{},
+      tangential_tensile{}, strong{}, weak{};
+  Tensor fabric{}, normal{}, tangential{}, branch{};
+  double normal_force = 0.0, branch_length = 0.0;
+  double grains = 0.0, contacts = 0.0, tensile = 0.0, strong_contacts = 0.0, rattlers = 0.0, between = 0.0;
+  double sliding = 0.0, unfrictioned = 0.0, frames = 0.0;
+
+  void add(const NetworkFrame& f, double sign) {
+    frames += sign;
+    for (int c = 0; c < 4; ++c) {
+      kinetic[c] += sign * f.kinetic[c];
+      contact[c] += sign * f.contact[c];
+      normal_compressive[c] += sign * f.normal_compressive[c];
+      normal_tensile[c] += sign * f.normal_tensile[c];
+      tangential_compressive[c] += sign * f.tangential_compressive[c];
+      tangential_tensile[c] += sign * f.tangential_tensile[c];
+      strong[c] += sign * f.strong[c];
+      weak[c] += sign * f.weak[c];
+      fabric[c] += sign * f.fabric_sum[c];
+      normal[c] += sign * f.normal_sum[c];
+      tangential[c] += sign * f.tangential_sum[c];
+      branch[c] += sign * f.branch_sum[c];
+    }
+    normal_force += sign * f.normal_force_sum;
+    branch_length += sign * f.branch_length_sum;
+    grains += sign * double(f.grains);
+    contacts += sign * double(f.contacts);
+    tensile += sign * double(f.tensile_contacts);
+    strong_contacts += sign * double(f.strong_contacts);
+    rattlers += sign * double(f.rattlers);
+    between += sign * double(f.contacts_between);
+    sliding += sign * double(f.sliding);
+    unfrictioned += sign * double(f.unfrictioned);
+  }
+  void add(const Totals& t, double sign) {
+    auto each = [&](Tensor& a, const Tensor& b) {
+      for (int c = 0; c < 4; ++c) a[c] += sign * b[c];
+    };
+    each(kinetic, t.kinetic); each(contact, t.contact);
+    each(normal_compressive, t.normal_compressive); each(normal_tensile, t.normal_tensile);
+    each(tangential_compressive, t.tangential_compressive); each(tangential_tensile, t.tangential_tensile);
+    each(strong, t.strong); each(weak, t.weak);
+    each(fabric, t.fabric); each(normal, t.normal); each(tangential, t.tangential); each(branch, t.branch);
+    normal_force += sign * t.normal_force;
+    branch_length += sign * t.branch_length;
+    grains += sign * t.grains; contacts += sign * t.contacts; tensile += sign * t.tensile;
+    strong_contacts += sign * t.strong_contacts; rattlers += sign * t.rattlers; between += sign * t.between;
+    sliding += sign * t.sliding; unfrictioned += sign * t.unfrictioned;
+    frames += sign * t.frames;
+  }
+  double pressure() const { return kinetic[3] + contact[3]; }
+  double mu() const { return -(kinetic[1] + contact[1]) / pressure(); }
+  /// The anisotropies of the summed tensors: c, n, t, l.
+  std::array<Anisotropy, 4> anisotropies() const {
+    const Anisotropy c = deviator(fabric, contacts), n = deviator(normal, normal_force);
+    const Anisotropy nt = deviator(normal + tangential, normal_force);
+    return {c, n - c, nt - n, deviator(branch, branch_length) - c};
+  }
+  double mu_sff() const {
+    double sc = 0.0, ss = 0.0;
+    for (const Anisotropy& a : anisotropies()) {
+      sc += a.c;
+      ss += a.s;
+    }
+    return -0.5 * ss / (1.0 - 0.5 * sc);
+  }
+  double mu_sff_aligned() const {
+    double sum = 0.0;
+    for (const Anisotropy& a : anisotropies()) sum += a.magnitude();
+    return 0.5 * sum;
+  }
+  double q_over_p() const {
+    return std::hypot(0.5 * (contact[0] - contact[3]), 0.5 * (contact[1] + contact[2])) / (0.5 * (contact[0] + contact[3]));
+  }
+};
+
+}  // namespace
+
 NetworkAnalysis::Summary NetworkAnalysis::summary() const {
   if (m_frames.empty()) throw InputError("no frame to analyse");
   Summary s;
   s.frames = m_frames.size();
   s.from_strain = m_frames.front().strain;
   s.to_strain = m_frames.back().strain;
-  auto series = [&](auto value) {
-    std::vector<double> v;
-    v.reserve(m_frames.size());
-    for (const NetworkFrame& f : m_frames) v.push_back(value(f));
-    return block_average(v);
+  // Contiguous blocks of frames, their totals, and the whole.
+  const std::size_t blocks = std::min<std::size_t>(16, m_frames.size());
+  std::vector<Totals> block(blocks);
+  Totals all;
+  for (std::size_t k = 0; k < m_frames.size(); ++k) block[k * blocks / m_frames.size()].add(m_frames[k], 1.0);
+  for (const Totals& b : block) all.add(b, 1.0);
+  // The estimate from the totals; the error by the jackknife over the blocks.
+  auto estimate = [&](auto value) {
+    Estimate e;
+    e.samples = m_frames.size();
+    e.mean = value(all);
+    if (blocks < 2) return e;
+    std::vector<double> left(blocks);
+    double mean_left = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      Totals without = all;
+      without.add(block[b], -1.0);
+      left[b] = value(without);
+      mean_left += left[b] / double(blocks);
+    }
+    double spread = 0.0;
+    for (double v : left) spread += (v - mean_left) * (v - mean_left);
+    e.error = std::sqrt(spread * double(blocks - 1) / double(blocks));
+    return e;
   };
-  s.pressure = series([](const NetworkFrame& f) { return f.pressure; });
-  s.mu = series([](const NetworkFrame& f) { return f.mu; });
-  s.kinetic_share_p = series([](const NetworkFrame& f) { return f.kinetic[3] / f.pressure; });
-  s.kinetic_share_mu = series([](const NetworkFrame& f) { return -f.kinetic[1] / f.pressure; });
-  using Part = Tensor (*)(const NetworkFrame&);
+  s.pressure = estimate([](const Totals& t) { return t.pressure() / t.frames; });  // the mean σ_yy of a frame
+  s.mu = estimate([](const Totals& t) { return t.mu(); });
+  s.kinetic_share_p = estimate([](const Totals& t) { return t.kinetic[3] / t.pressure(); });
+  s.kinetic_share_mu = estimate([](const Totals& t) { return -t.kinetic[1] / t.pressure(); });
+  using Part = Tensor (*)(const Totals&);
   const std::vector<std::pair<std::string, Part>> parts = {
-      {"contact", [](const NetworkFrame& f) { return f.contact; }},
-      {"normal", [](const NetworkFrame& f) { return f.normal_compressive + f.normal_tensile; }},
-      {"tangential", [](const NetworkFrame& f) { return f.tangential_compressive + f.tangential_tensile; }},
-      {"compressive", [](const NetworkFrame& f) { return f.normal_compressive + f.tangential_compressive; }},
-      {"tensile", [](const NetworkFrame& f) { return f.normal_tensile + f.tangential_tensile; }},
-      {"normal_compressive", [](const NetworkFrame& f) { return f.normal_compressive; }},
-      {"normal_tensile", [](const NetworkFrame& f) { return f.normal_tensile; }},
-      {"tangential_compressive", [](const NetworkFrame& f) { return f.tangential_compressive; }},
-      {"tangential_tensile", [](const NetworkFrame& f) { return f.tangential_tensile; }},
-      {"strong", [](const NetworkFrame& f) { return f.strong; }},
-      {"weak", [](const NetworkFrame& f) { return f.weak; }},
+      {"contact", [](const Totals& t) { return t.contact; }},
+      {"normal", [](const Totals& t) { return t.normal_compressive + t.normal_tensile; }},
+      {"tangential", [](const Totals& t) { return t.tangential_compressive + t.tangential_tensile; }},
+      {"compressive", [](const Totals& t) { return t.normal_compressive + t.tangential_compressive; }},
+      {"tensile", [](const Totals& t) { return t.normal_tensile + t.tangential_tensile; }},
+      {"normal_compressive", [](const Totals& t) { return t.normal_compressive; }},
+      {"normal_tensile", [](const Totals& t) { return t.normal_tensile; }},
+      {"tangential_compressive", [](const Totals& t) { return t.tangential_compressive; }},
+      {"tangential_tensile", [](const Totals& t) { return t.tangential_tensile; }},
+      {"strong", [](const Totals& t) { return t.strong; }},
+      {"weak", [](const Totals& t) { return t.weak; }},
   };
   for (const auto& [name, part] : parts) {
     s.part_names.push_back(name);
-    s.share_p.push_back(series([part](const NetworkFrame& f) { return part(f)[3] / f.pressure; }));
-    s.share_mu.push_back(series([part](const NetworkFrame& f) { return -part(f)[1] / f.pressure; }));
+    s.share_p.push_back(estimate([part](const Totals& t) { return part(t)[3] / t.pressure(); }));
+    s.share_mu.push_back(estimate([part](const Totals& t) { return -part(t)[1] / t.pressure(); }));
   }
-  s.a_c = series([](const NetworkFrame& f) { return f.fabric.magnitude(); });
-  s.a_n = series([](const NetworkFrame& f) { return f.normal.magnitude(); });
-  s.a_t = series([](const NetworkFrame& f) { return f.tangential.magnitude(); });
-  s.a_l = series([](const NetworkFrame& f) { return f.branch.magnitude(); });
-  auto direction = [&](auto field) {
-    Anisotropy mean;
-    for (const NetworkFrame& f : m_frames) {
-      mean.c += field(f).c;
-      mean.s += field(f).s;
-    }
-    return mean.direction_deg();
-  };
-  s.theta_c = direction([](const NetworkFrame& f) { return f.fabric; });
-  s.theta_n = direction([](const NetworkFrame& f) { return f.normal; });
-  s.theta_t = direction([](const NetworkFrame& f) { return f.tangential; });
-  s.theta_l = direction([](const NetworkFrame& f) { return f.branch; });
-  s.mu_sff = series([](const NetworkFrame& f) { return f.mu_sff; });
-  s.mu_sff_aligned = series([](const NetworkFrame& f) { return f.mu_sff_aligned; });
-  s.q_over_p = series([](const NetworkFrame& f) { return f.q_over_p; });
-  s.sff_error = series([](const NetworkFrame& f) { return f.mu_sff - f.mu; });
-  s.sff_aligned_error = series([](const NetworkFrame& f) { return f.mu_sff_aligned - f.mu; });
-  s.tensile_fraction = series([](const NetworkFrame& f) { return double(f.tensile_contacts) / double(f.contacts); });
-  s.strong_fraction = series([](const NetworkFrame& f) { return double(f.strong_contacts) / double(f.contacts); });
-  s.rattler_fraction = series([](const NetworkFrame& f) { return double(f.rattlers) / double(f.grains); });
-  s.coordination = series([](const NetworkFrame& f) { return f.coordination; });
-  s.coordination_without_rattlers = series([](const NetworkFrame& f) { return f.coordination_without_rattlers; });
+  s.a_c = estimate([](const Totals& t) { return t.anisotropies()[0].magnitude(); });
+  s.a_n = estimate([](const Totals& t) { return t.anisotropies()[1].magnitude(); });
+  s.a_t = estimate([](const Totals& t) { return t.anisotropies()[2].magnitude(); });
+  s.a_l = estimate([](const Totals& t) { return t.anisotropies()[3].magnitude(); });
+  const auto directions = all.anisotropies();
+  s.theta_c = directions[0].direction_deg();
+  s.theta_n = directions[1].direction_deg();
+  s.theta_t = directions[2].direction_deg();
+  s.theta_l = directions[3].direction_deg();
+  s.mu_sff = estimate([](const Totals& t) { return t.mu_sff(); });
+  s.mu_sff_aligned = estimate([](const Totals& t) { return t.mu_sff_aligned(); });
+  s.q_over_p = estimate([](const Totals& t) { return t.q_over_p(); });
+  s.sff_error = estimate([](const Totals& t) { return t.mu_sff() - t.mu(); });
+  s.sff_aligned_error = estimate([](const Totals& t) { return t.mu_sff_aligned() - t.mu(); });
+  s.tensile_fraction = estimate([](const Totals& t) { return t.tensile / t.contacts; });
+  s.strong_fraction = estimate([](const Totals& t) { return t.strong_contacts / t.contacts; });
+  s.rattler_fraction = estimate([](const Totals& t) { return t.rattlers / t.grains; });
+  s.coordination = estimate([](const Totals& t) { return 2.0 * t.contacts / t.grains; });
+  s.coordination_without_rattlers = estimate([](const Totals& t) { return 2.0 * t.between / (t.grains - t.rattlers); });
   if (m_limit.known()) {
-    s.sliding_fraction = series([](const NetworkFrame& f) { return double(f.sliding) / double(f.contacts); });
-    s.unfrictioned_fraction = series([](const NetworkFrame& f) { return double(f.unfrictioned) / double(f.contacts); });
+    s.sliding_fraction = estimate([](const Totals& t) { return t.sliding / t.contacts; });
+    s.unfrictioned_fraction = estimate([](const Totals& t) { return t.unfrictioned / t.contacts; });
   } else {
     s.sliding_fraction = s.unfrictioned_fraction = {NAN, NAN, 0};
   }

@@ -64,9 +64,14 @@ struct NetworkFrame {
   /// deviator ratio q/p when all four share one direction) beside the measured q/p.
   double pressure = 0.0, mu = 0.0, mu_sff = 0.0, mu_sff_aligned = 0.0, q_over_p = 0.0;
 
+  /// The frame's sums behind the anisotropies (NetworkAnalysis): Σ n ⊗ n, Σ f_n n ⊗ n,
+  /// Σ f_t sym(t ⊗ n), Σ l n ⊗ n, Σ f_n and Σ l over its contacts, so that frames add up.
+  Tensor fabric_sum{}, normal_sum{}, tangential_sum{}, branch_sum{};
+  double normal_force_sum = 0.0, branch_length_sum = 0.0;
+
   /// Grains with fewer than two contacts; the coordination 2 N_c*/N* of the others, N_c* the
-  /// contacts between two of them.
-  std::size_t rattlers = 0;
+  /// contacts between two of them (contacts_between).
+  std::size_t rattlers = 0, contacts_between = 0;
   double coordination = 0.0, coordination_without_rattlers = 0.0;
 
   /// Friction: contacts where the limit is positive, those at it (sliding), and those where it
@@ -127,6 +132,12 @@ class NetworkAnalysis {
   const FrictionLimit& limit() const { return m_limit; }
 
   /// The steady-state summary over the frames added (at least one; InputError otherwise).
+  /// Every quantity is one estimator, the ratio of the frames' totals (μ* = −Σσ_xy/Σσ_yy, as
+  /// `rheology`; a share = Σ part_yy / Σσ_yy; an anisotropy from the summed tensors; a
+  /// fraction = Σ count / Σ count), so that frames whose σ_yy or ⟨f_n⟩ is near 0 (a fractured
+  /// cell) weigh as little as they carry; its error is a jackknife over 16 contiguous blocks of
+  /// frames (as many as there are frames when fewer), blocks long enough to hold the frames'
+  /// correlation at a campaign run's 400–800 frames.
   struct Summary {
     std::size_t frames = 0;
     double from_strain = 0.0, to_strain = 0.0;

@@ -17,7 +17,10 @@ import os
 
 import numpy as np
 
-from granshear.figures.paper import ERROR_BAR_NOTE, eta_axis, save
+from granshear.figures.paper import eta_axis, save
+
+ERROR_BAR_NOTE = ("Error bars: jackknife over 16 blocks of frames of the ratio of the frames' totals "
+                  "(docs/structure.md); where none shows, it is smaller than the symbol")
 from granshear.reduced import Reduced, series
 
 CURVE_ETAS = (0, 2, 10, 20, 50, 100)

@@ -85,7 +85,7 @@ def campaign(path, stiffness):
             print(f"| {i:g} | {fmt_crossing(crossing(eta, lc_value, lc_error, 1.0), stiffness, i)} "
                   f"| {fmt_crossing(crossing(eta, perc[:, 0], perc[:, 1], 0.5), stiffness, i)} "
                   f"| {fmt_crossing(crossing(eta, mu[:, 0], mu[:, 1], 2 * mu[0, 0]), stiffness, i)} "
-                  f"| {first_bad if first_bad is not None else 'none'} |")
+                  f"| {format(first_bad, 'g') if first_bad is not None else 'none'} |")
         print()
         print("Per run (I, η): state, ν, μ*, L_c/d, lasting-cluster size/N, spanning mass fraction, "
               "void fraction, Λ")
