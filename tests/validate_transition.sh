@@ -6,8 +6,11 @@ set -euo pipefail
 sim=$1 analyze=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+# Strain 24: at eta = 50 the localised flow's sigma_yy wanders slowly, and over strain 12 its
+# block error sat at the 0.1 P that rheology's verdict allows (0.057-0.113 over seeds 1-4 of
+# both this and the former pressure update), so the check was a coin toss.
 for eta in 0 50; do
-  "$sim" -N 1000 -I 0.1 --cohesion-number $eta --strain 12 --frame-every 0.1 --seed 1 \
+  "$sim" -N 1000 -I 0.1 --cohesion-number $eta --strain 24 --frame-every 0.1 --seed 1 \
     --initial-solid-fraction 0.5 -q -o "$work/eta$eta.h5"
   "$analyze" rheology "$work/eta$eta.h5" --json > "$work/eta$eta.rheology.json"
   "$analyze" tessellate "$work/eta$eta.h5" -o "$work/eta$eta.tess.h5" > /dev/null
