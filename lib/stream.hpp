@@ -68,6 +68,8 @@ class StreamReader final : public TrajectoryReader {
   const std::string& source() const override { return m_name; }
   /// Complete records read so far, the parameters record included.
   std::uint64_t record_count() const { return m_records; }
+  /// Bytes from the start of the file to the end of the last complete record read.
+  std::uint64_t good_bytes() const { return m_good_bytes; }
 
  private:
   enum class Got { record, end, damaged };

@@ -246,6 +246,43 @@ struct Started {
   OutputSchedule schedule;
 };
 
+/// A journal that --resume may continue: the journal of the run in the checkpoint (the same
+/// physics and seed) whose complete records, each under its checksum, reach exactly the size
+/// the checkpoint recorded and end at or before its step. Anything else (another run's stream,
+/// a journal cut short or damaged before that point) is refused, and both files are kept.
+void check_journal(const std::string& journal, const std::string& checkpoint, const Simulation& sim,
+                   std::uint64_t size) {
+  StreamReader reader(journal);
+  const Parameters here = sim.parameters().to_parameters();
+  Parameters there;
+  try {
+    there = RunParameters::from_parameters(reader.parameters()).physics.to_parameters();
+  } catch (const InputError& e) {
+    throw InputError(journal + ": not the journal of the run in " + checkpoint + " (" + e.what() +
+                     "); both are kept");
+  }
+  for (const auto& [key, value] : here)
+    if (const auto it = there.find(key); it == there.end() || it->second != value)
+      throw InputError(journal + ": not the journal of the run in " + checkpoint + " (" + key + " = " +
+                       (it == there.end() ? std::string("absent") : it->second) + " there, " + value +
+                       " in the checkpoint); both are kept");
+  std::int64_t last = -1;
+  while (reader.good_bytes() < size) {
+    const auto record = reader.next();
+    if (!record) break;
+    if (const auto* f = std::get_if<Frame>(&*record)) last = f->step;
+    if (const auto* o = std::get_if<Observables>(&*record)) last = o->step;
+  }
+  if (reader.good_bytes() != size)
+    throw InputError(journal + ": its complete records end at byte " + std::to_string(reader.good_bytes()) +
+                     ", not at byte " + std::to_string(size) + " where the checkpoint " + checkpoint +
+                     " left it" + (reader.problem().empty() ? std::string() : " (" + reader.problem() + ")") +
+                     "; both are kept");
+  if (last > sim.step_count())
+    throw InputError(journal + ": records up to step " + std::to_string(last) + ", past the checkpoint's step " +
+                     std::to_string(sim.step_count()) + "; both are kept");
+}
+
 Started resume(const RunRequest& request, const std::string& journal, const std::string& checkpoint) {
   if (!std::filesystem::exists(checkpoint)) {
     // A run killed after writing its archive, between removing its checkpoint and its journal,
@@ -264,6 +301,8 @@ Started resume(const RunRequest& request, const std::string& journal, const std:
   s.schedule = RunParameters::from_parameters(StreamReader(journal).parameters()).output;
   check_given(request.given, RunParameters{s.sim->parameters(), s.schedule}, "the resumed run");
   intervals(*s.sim, s.schedule);  // refuses a run that cannot be counted, before any change
+  if (extra[0] < 0) throw InputError(checkpoint + ": corrupt checkpoint schedule");
+  check_journal(journal, checkpoint, *s.sim, static_cast<std::uint64_t>(extra[0]));
   truncate_stream(journal, static_cast<std::uint64_t>(extra[0]));
   s.writer = std::make_unique<StreamWriter>(journal, Parameters{}, true);
   return s;

@@ -519,6 +519,26 @@ wait "$busy" 2>/dev/null
 check fresh-over-killed-run 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5
 expect killed-run-kept test -e busy.h5.checkpoint -a -e busy.h5.journal
 check resume-other-strain 2 "$sim" --resume --strain 7 -q -o busy.h5
+# --resume checks the journal against the checkpoint before it cuts or continues anything:
+# another run's stream, a journal cut short and one with a flipped byte are refused, both files
+# kept as they were.
+for case in other cut flipped; do cp busy.h5.checkpoint "j-$case.h5.checkpoint"; done
+cp keep.gs j-other.h5.journal
+head -c 3000 busy.h5.journal >j-cut.h5.journal
+cp busy.h5.journal j-flipped.h5.journal
+/usr/bin/python3 -c "
+with open('j-flipped.h5.journal', 'r+b') as f:
+    f.seek(1500); b = f.read(1); f.seek(1500); f.write(bytes([b[0] ^ 0x40]))"
+for case in other cut flipped; do cp "j-$case.h5.journal" "j-$case.kept"; done
+check resume-another-journal 1 "$sim" --resume -q -o j-other.h5
+expect resume-another-journal-says grep -q 'not the journal of the run in j-other.h5.checkpoint' err.txt
+check resume-cut-journal 1 "$sim" --resume -q -o j-cut.h5
+expect resume-cut-journal-says grep -q 'its complete records end at byte' err.txt
+check resume-flipped-journal 1 "$sim" --resume -q -o j-flipped.h5
+for case in other cut flipped; do
+  expect "resume-$case-keeps-both" test -e "j-$case.h5.checkpoint" -a -e "j-$case.h5.journal"
+  expect "resume-$case-journal-untouched" cmp -s "j-$case.h5.journal" "j-$case.kept"
+done
 check force-over-killed-run 0 "$sim" -N 150 --strain 0.05 -q -o busy.h5 --force
 expect force-cleans-up test -e busy.h5 -a ! -e busy.h5.checkpoint
 
