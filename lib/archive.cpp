@@ -88,10 +88,36 @@ void remove_stale_temporaries(const std::filesystem::path& target) {
 
 }  // namespace
 
+std::string ArchiveWriter::resolve_target(const std::string& path) {
+  // The archive is renamed over its name at the end, which replaces whatever is there: a
+  // symlink is followed (the archive goes where it points, the link stays), and a name that
+  // is not a regular file (a device, a FIFO, a directory) is refused before anything is made.
+  auto target = std::filesystem::path(path);
+  std::error_code error;
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(target, error))) {
+    target = std::filesystem::weakly_canonical(target, error);
+    if (error) throw InputError("cannot follow the link " + path + ": " + error.message());
+  }
+  const auto status = std::filesystem::status(target, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    const char* kind = std::filesystem::is_directory(status)      ? "a directory"
+                       : std::filesystem::is_character_file(status) ? "a character device"
+                       : std::filesystem::is_block_file(status)     ? "a block device"
+                       : std::filesystem::is_fifo(status)           ? "a FIFO"
+                       : std::filesystem::is_socket(status)         ? "a socket"
+                                                                    : "not a regular file";
+    throw InputError(path + " is " + std::string(kind) +
+                     ": an archive is written under a temporary name and renamed over its own, which "
+                     "would replace it; give a file name (or write a stream, -o NAME.gs or -)");
+  }
+  return target.string();
+}
+
 ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& parameters,
                              ArchiveLayout layout)
     : m_path(path), m_layout(layout) {
-  const auto target = std::filesystem::path(path);
+  auto target = std::filesystem::path(resolve_target(path));
+  if (target.string() != path) m_rename_to = target.string();
   remove_stale_temporaries(target);
   m_temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" +
                                     std::to_string(::getpid())))
@@ -341,7 +367,7 @@ void ArchiveWriter::close() {
                      (errno ? std::strerror(errno) : "HDF5 close failed"));
   }
   std::error_code error;
-  std::filesystem::rename(m_temp, m_path, error);
+  std::filesystem::rename(m_temp, m_rename_to.empty() ? m_path : m_rename_to, error);
   if (error) {
     std::remove(m_temp.c_str());
     throw InputError("cannot rename " + m_temp + " to " + m_path + ": " + error.message());

@@ -37,6 +37,10 @@ struct ArchiveLayout {
 /// time-independent: a frame that changes them is rejected.
 class ArchiveWriter final : public TrajectoryWriter {
  public:
+  /// The file an archive named `path` is renamed onto: a symlink's target, the name itself
+  /// otherwise. Throws InputError, naming the path and what it is, when it exists and is not a
+  /// regular file (a device, a FIFO, a directory), which the rename would replace.
+  static std::string resolve_target(const std::string& path);
   ArchiveWriter(const std::string& path, const Parameters& parameters, ArchiveLayout layout = {});
   ~ArchiveWriter() override;
   ArchiveWriter(const ArchiveWriter&) = delete;
@@ -67,6 +71,7 @@ class ArchiveWriter final : public TrajectoryWriter {
   void write_rows(Extendible& set, std::string_view path, const void* data, hsize_t rows);
   void write_pending();
   std::string m_path;
+  std::string m_rename_to;  ///< the target of a symlink given as the name, else empty
   std::string m_temp;
   ArchiveLayout m_layout;
   h5::Handle m_file;

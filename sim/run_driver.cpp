@@ -369,6 +369,7 @@ void run(const RunRequest& request) {
   if (request.resume && to_stdout) throw UsageError("--resume needs a file --output, not '-'");
   if (!request.init.empty()) refuse_overwriting(init_path(request.init), output);
   if (!request.summary.empty() && !to_stdout) check_writable(request.summary);
+  if (archive) (void)ArchiveWriter::resolve_target(output);  // a device or a directory: before the run
   std::optional<JournalLock> lock;
   if (!to_stdout) lock.emplace(journal);
   Started started;

@@ -83,6 +83,21 @@ expect no-partial-output test ! -e x.h5
 expect pipe-pack test -s piped.h5
 # The archive follows H5MD 1.1 as a generic reader checks it (tests/h5md_check.py, h5py).
 expect h5md-rules /usr/bin/python3 "$here/h5md_check.py" piped.h5
+# An archive is renamed over its name: what is not a regular file there is refused (a FIFO and a
+# directory made here, nothing written to them), a symlink is followed and stays a link; gs-sim
+# refuses before its run, not after it.
+mkfifo a_fifo.h5 && check pack-onto-fifo 1 "$analyze" pack piped.h5 -o a_fifo.h5
+expect pack-onto-fifo-says grep -q 'a_fifo.h5 is a FIFO' err.txt
+expect pack-onto-fifo-kept test -p a_fifo.h5
+mkdir -p a_dir.h5
+check pack-onto-directory 1 "$analyze" pack piped.h5 -o a_dir.h5
+check sim-onto-directory 1 "$sim" -N 150 --strain 0.05 -q -o a_dir.h5
+expect sim-onto-directory-before-the-run test ! -e a_dir.h5.journal -a ! -e a_dir.h5.checkpoint
+: >link_target.h5
+ln -sf link_target.h5 a_link.h5
+check pack-through-link 0 "$analyze" pack piped.h5 -o a_link.h5
+expect pack-through-link-keeps-link test -L a_link.h5
+expect pack-through-link-writes-target "$analyze" info link_target.h5
 expect pipe-quiet test ! -s sim.err
 check info-archive 0 "$analyze" info piped.h5 --json
 expect info-frames grep -q '"frames": 3' out.txt
