@@ -5,21 +5,37 @@
 
 namespace gs::analyze {
 
-Observables frame_observables(const Frame& frame, double shear_rate) {
-  Observables o;
-  o.step = frame.step;
-  o.time = frame.time;
-  o.strain = frame.strain;
-  double sum[4] = {0, 0, 0, 0}, grain_area = 0.0, energy = 0.0;
-  const double half_height = 0.5 * frame.box.height();
+namespace {
+
+/// δv of grain k about the mean flow.
+Vec2 peculiar_velocity(const Frame& frame, std::size_t k, double shear_rate) {
+  return {frame.velocity[k].x - shear_rate * (frame.position[k].y - 0.5 * frame.box.height()), frame.velocity[k].y};
+}
+
+}  // namespace
+
+std::array<double, 4> kinetic_stress_sum(const Frame& frame, double shear_rate) {
+  std::array<double, 4> sum{0, 0, 0, 0};
   for (std::size_t k = 0; k < frame.size(); ++k) {
-    const Vec2 dv{frame.velocity[k].x - shear_rate * (frame.position[k].y - half_height), frame.velocity[k].y};
+    const Vec2 dv = peculiar_velocity(frame, k, shear_rate);
     const double m = frame.mass[k];
     sum[0] += m * dv.x * dv.x;
     sum[1] += m * dv.x * dv.y;
     sum[2] += m * dv.y * dv.x;
     sum[3] += m * dv.y * dv.y;
-    energy += 0.5 * m * norm2(dv);
+  }
+  return sum;
+}
+
+Observables frame_observables(const Frame& frame, double shear_rate) {
+  Observables o;
+  o.step = frame.step;
+  o.time = frame.time;
+  o.strain = frame.strain;
+  std::array<double, 4> sum = kinetic_stress_sum(frame, shear_rate);
+  double grain_area = 0.0, energy = 0.0;
+  for (std::size_t k = 0; k < frame.size(); ++k) {
+    energy += 0.5 * frame.mass[k] * norm2(peculiar_velocity(frame, k, shear_rate));
     grain_area += std::numbers::pi * frame.radius[k] * frame.radius[k];
   }
   const ContactList& c = frame.contacts;

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "error.hpp"
+#include "frame_observables.hpp"
 #include "pair_search.hpp"
 
 namespace gs::analyze {
@@ -57,6 +58,73 @@ NetworkAnalysis::NetworkAnalysis(double shear_rate, FrictionLimit limit, Options
     throw UsageError("--rdf-every must be in [1, 10^9]; got " + std::to_string(options.rdf_every));
 }
 
+namespace {
+
+/// What frames add up to: the totals behind every estimate of the summary.
+struct Totals {
+  Totals() = default;
+  Tensor kinetic{}, contact{}, normal_compressive{}, normal_tensile{}, tangential_compressive{},
+      tangential_tensile{}, strong{}, weak{};
+  Tensor fabric{}, normal{}, tangential{}, branch{};
+  double normal_force = 0.0, branch_length = 0.0;
+  double grains = 0.0, contacts = 0.0, tensile = 0.0, strong_contacts = 0.0, rattlers = 0.0, between = 0.0;
+  double sliding = 0.0, unfrictioned = 0.0, frames = 0.0;
+
+  /// A frame's own totals.
+  explicit Totals(const NetworkFrame& f)
+      : kinetic(f.kinetic), contact(f.contact), normal_compressive(f.normal_compressive),
+        normal_tensile(f.normal_tensile), tangential_compressive(f.tangential_compressive),
+        tangential_tensile(f.tangential_tensile), strong(f.strong), weak(f.weak), fabric(f.fabric_sum),
+        normal(f.normal_sum), tangential(f.tangential_sum), branch(f.branch_sum),
+        normal_force(f.normal_force_sum), branch_length(f.branch_length_sum), grains(double(f.grains)),
+        contacts(double(f.contacts)), tensile(double(f.tensile_contacts)),
+        strong_contacts(double(f.strong_contacts)), rattlers(double(f.rattlers)),
+        between(double(f.contacts_between)), sliding(double(f.sliding)), unfrictioned(double(f.unfrictioned)),
+        frames(1.0) {}
+  void add(const Totals& t, double sign) {
+    auto each = [&](Tensor& a, const Tensor& b) {
+      for (int c = 0; c < 4; ++c) a[c] += sign * b[c];
+    };
+    each(kinetic, t.kinetic); each(contact, t.contact);
+    each(normal_compressive, t.normal_compressive); each(normal_tensile, t.normal_tensile);
+    each(tangential_compressive, t.tangential_compressive); each(tangential_tensile, t.tangential_tensile);
+    each(strong, t.strong); each(weak, t.weak);
+    each(fabric, t.fabric); each(normal, t.normal); each(tangential, t.tangential); each(branch, t.branch);
+    normal_force += sign * t.normal_force;
+    branch_length += sign * t.branch_length;
+    grains += sign * t.grains; contacts += sign * t.contacts; tensile += sign * t.tensile;
+    strong_contacts += sign * t.strong_contacts; rattlers += sign * t.rattlers; between += sign * t.between;
+    sliding += sign * t.sliding; unfrictioned += sign * t.unfrictioned;
+    frames += sign * t.frames;
+  }
+  double pressure() const { return kinetic[3] + contact[3]; }
+  double mu() const { return -(kinetic[1] + contact[1]) / pressure(); }
+  /// The anisotropies of the summed tensors: c, n, t, l.
+  std::array<Anisotropy, 4> anisotropies() const {
+    const Anisotropy c = deviator(fabric, contacts), n = deviator(normal, normal_force);
+    const Anisotropy nt = deviator(normal + tangential, normal_force);
+    return {c, n - c, nt - n, deviator(branch, branch_length) - c};
+  }
+  double mu_sff() const {
+    double sc = 0.0, ss = 0.0;
+    for (const Anisotropy& a : anisotropies()) {
+      sc += a.c;
+      ss += a.s;
+    }
+    return -0.5 * ss / (1.0 - 0.5 * sc);
+  }
+  double mu_sff_aligned() const {
+    double sum = 0.0;
+    for (const Anisotropy& a : anisotropies()) sum += a.magnitude();
+    return 0.5 * sum;
+  }
+  double q_over_p() const {
+    return std::hypot(0.5 * (contact[0] - contact[3]), 0.5 * (contact[1] + contact[2])) / (0.5 * (contact[0] + contact[3]));
+  }
+};
+
+}  // namespace
+
 NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation) const {
   const Box& box = frame.box;
   const ContactList& c = frame.contacts;
@@ -66,11 +134,8 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   out.strain = frame.strain;
   out.grains = n;
   out.contacts = m;
-  const double area = box.area(), half_height = 0.5 * box.height();
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 dv{frame.velocity[k].x - m_shear_rate * (frame.position[k].y - half_height), frame.velocity[k].y};
-    add_outer(out.kinetic, frame.mass[k], dv, dv);
-  }
+  const double area = box.area();
+  out.kinetic = kinetic_stress_sum(frame, m_shear_rate);
   // Branch vectors, then the frame's means, then the parts that need them.
   std::vector<Vec2> branch(m);
   double sum_fn = 0.0, sum_abs = 0.0, sum_l = 0.0;
@@ -164,22 +229,6 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   out.branch_sum = chi_l;
   out.normal_force_sum = sum_fn;
   out.branch_length_sum = sum_l;
-  // Anisotropies (NetworkAnalysis): the fabric's trace is the number of contacts.
-  out.fabric = deviator(fabric, double(m));
-  const Anisotropy forces = deviator(chi_n, sum_fn), with_tangential = deviator(chi_n + chi_t, sum_fn);
-  out.normal = forces - out.fabric;
-  out.tangential = with_tangential - forces;
-  out.branch = deviator(chi_l, sum_l) - out.fabric;
-  const Tensor total = out.kinetic + out.contact;
-  out.pressure = total[3];
-  out.mu = -total[1] / total[3];
-  const double sum_c = out.fabric.c + out.normal.c + out.tangential.c + out.branch.c;
-  const double sum_s = out.fabric.s + out.normal.s + out.tangential.s + out.branch.s;
-  out.mu_sff = -0.5 * sum_s / (1.0 - 0.5 * sum_c);
-  out.mu_sff_aligned = 0.5 * (out.fabric.magnitude() + out.normal.magnitude() + out.tangential.magnitude() +
-                              out.branch.magnitude());
-  const Tensor& s = out.contact;
-  out.q_over_p = std::hypot(0.5 * (s[0] - s[3]), 0.5 * (s[1] + s[2])) / (0.5 * (s[0] + s[3]));
   // Rattlers: fewer than two contacts.
   std::size_t between = 0;
   for (std::size_t e = 0; e < m; ++e) between += degree[c.i[e]] >= 2 && degree[c.j[e]] >= 2;
@@ -187,6 +236,19 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   out.contacts_between = between;
   out.coordination = 2.0 * double(m) / double(n);
   out.coordination_without_rattlers = n > out.rattlers ? 2.0 * double(between) / double(n - out.rattlers) : 0.0;
+  // The frame's anisotropies, μ* and the relation's estimates: those of its own totals, one
+  // definition for a frame and for the summary.
+  const Totals own(out);
+  const auto anisotropies = own.anisotropies();
+  out.fabric = anisotropies[0];
+  out.normal = anisotropies[1];
+  out.tangential = anisotropies[2];
+  out.branch = anisotropies[3];
+  out.pressure = own.pressure();
+  out.mu = own.mu();
+  out.mu_sff = own.mu_sff();
+  out.mu_sff_aligned = own.mu_sff_aligned();
+  out.q_over_p = own.q_over_p();
   // g(r): pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
   if (m_options.rdf_max > 0 && pair_correlation) {
     const double reach = m_options.rdf_max;
@@ -213,87 +275,6 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
 
 void NetworkAnalysis::add(NetworkFrame frame) { m_frames.push_back(std::move(frame)); }
 
-namespace {
-
-/// What frames add up to: the totals behind every estimate of the summary.
-struct Totals {
-  Tensor kinetic{}, contact{}, normal_compressive{}, normal_tensile{}, tangential_compressive{},
-      tangential_tensile{}, strong{}, weak{};
-  Tensor fabric{}, normal{}, tangential{}, branch{};
-  double normal_force = 0.0, branch_length = 0.0;
-  double grains = 0.0, contacts = 0.0, tensile = 0.0, strong_contacts = 0.0, rattlers = 0.0, between = 0.0;
-  double sliding = 0.0, unfrictioned = 0.0, frames = 0.0;
-
-  void add(const NetworkFrame& f, double sign) {
-    frames += sign;
-    for (int c = 0; c < 4; ++c) {
-      kinetic[c] += sign * f.kinetic[c];
-      contact[c] += sign * f.contact[c];
-      normal_compressive[c] += sign * f.normal_compressive[c];
-      normal_tensile[c] += sign * f.normal_tensile[c];
-      tangential_compressive[c] += sign * f.tangential_compressive[c];
-      tangential_tensile[c] += sign * f.tangential_tensile[c];
-      strong[c] += sign * f.strong[c];
-      weak[c] += sign * f.weak[c];
-      fabric[c] += sign * f.fabric_sum[c];
-      normal[c] += sign * f.normal_sum[c];
-      tangential[c] += sign * f.tangential_sum[c];
-      branch[c] += sign * f.branch_sum[c];
-    }
-    normal_force += sign * f.normal_force_sum;
-    branch_length += sign * f.branch_length_sum;
-    grains += sign * double(f.grains);
-    contacts += sign * double(f.contacts);
-    tensile += sign * double(f.tensile_contacts);
-    strong_contacts += sign * double(f.strong_contacts);
-    rattlers += sign * double(f.rattlers);
-    between += sign * double(f.contacts_between);
-    sliding += sign * double(f.sliding);
-    unfrictioned += sign * double(f.unfrictioned);
-  }
-  void add(const Totals& t, double sign) {
-    auto each = [&](Tensor& a, const Tensor& b) {
-      for (int c = 0; c < 4; ++c) a[c] += sign * b[c];
-    };
-    each(kinetic, t.kinetic); each(contact, t.contact);
-    each(normal_compressive, t.normal_compressive); each(normal_tensile, t.normal_tensile);
-    each(tangential_compressive, t.tangential_compressive); each(tangential_tensile, t.tangential_tensile);
-    each(strong, t.strong); each(weak, t.weak);
-    each(fabric, t.fabric); each(normal, t.normal); each(tangential, t.tangential); each(branch, t.branch);
-    normal_force += sign * t.normal_force;
-    branch_length += sign * t.branch_length;
-    grains += sign * t.grains; contacts += sign * t.contacts; tensile += sign * t.tensile;
-    strong_contacts += sign * t.strong_contacts; rattlers += sign * t.rattlers; between += sign * t.between;
-    sliding += sign * t.sliding; unfrictioned += sign * t.unfrictioned;
-    frames += sign * t.frames;
-  }
-  double pressure() const { return kinetic[3] + contact[3]; }
-  double mu() const { return -(kinetic[1] + contact[1]) / pressure(); }
-  /// The anisotropies of the summed tensors: c, n, t, l.
-  std::array<Anisotropy, 4> anisotropies() const {
-    const Anisotropy c = deviator(fabric, contacts), n = deviator(normal, normal_force);
-    const Anisotropy nt = deviator(normal + tangential, normal_force);
-    return {c, n - c, nt - n, deviator(branch, branch_length) - c};
-  }
-  double mu_sff() const {
-    double sc = 0.0, ss = 0.0;
-    for (const Anisotropy& a : anisotropies()) {
-      sc += a.c;
-      ss += a.s;
-    }
-    return -0.5 * ss / (1.0 - 0.5 * sc);
-  }
-  double mu_sff_aligned() const {
-    double sum = 0.0;
-    for (const Anisotropy& a : anisotropies()) sum += a.magnitude();
-    return 0.5 * sum;
-  }
-  double q_over_p() const {
-    return std::hypot(0.5 * (contact[0] - contact[3]), 0.5 * (contact[1] + contact[2])) / (0.5 * (contact[0] + contact[3]));
-  }
-};
-
-}  // namespace
 
 NetworkAnalysis::Summary NetworkAnalysis::summary() const {
   if (m_frames.empty()) throw InputError("no frame to analyse");
@@ -305,7 +286,7 @@ NetworkAnalysis::Summary NetworkAnalysis::summary() const {
   const std::size_t blocks = std::min<std::size_t>(16, m_frames.size());
   std::vector<Totals> block(blocks);
   Totals all;
-  for (std::size_t k = 0; k < m_frames.size(); ++k) block[k * blocks / m_frames.size()].add(m_frames[k], 1.0);
+  for (std::size_t k = 0; k < m_frames.size(); ++k) block[k * blocks / m_frames.size()].add(Totals(m_frames[k]), 1.0);
   for (const Totals& b : block) all.add(b, 1.0);
   // The estimate from the totals; the error by the jackknife over the blocks.
   auto estimate = [&](auto value) {
