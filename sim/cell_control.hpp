@@ -26,7 +26,6 @@ class CellControl {
   /// The dashpots' response to the cell's rate taken into the update (the default), or not:
   /// the plain explicit update, kept to measure the loop it removes (tests/bench/pressure_loop).
   void set_rate_response(bool on) { m_rate_response = on; }
-  bool rate_response() const { return m_rate_response; }
 
   /// The loop gain λ = G L / (g_P H) of a contact stress whose response to the dilation rate
   /// is G = −∂σ_yy/∂(Ḣ/H) (docs/model.md, "Pressure control"): the explicit update oscillates

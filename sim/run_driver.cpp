@@ -250,13 +250,16 @@ struct Started {
 /// physics and seed) whose complete records, each under its checksum, reach exactly the size
 /// the checkpoint recorded and end at or before its step. Anything else (another run's stream,
 /// a journal cut short or damaged before that point) is refused, and both files are kept.
-void check_journal(const std::string& journal, const std::string& checkpoint, const Simulation& sim,
-                   std::uint64_t size) {
+/// Returns the journal's run parameters (the schedule the run began with).
+RunParameters check_journal(const std::string& journal, const std::string& checkpoint, const Simulation& sim,
+                            std::uint64_t size) {
   StreamReader reader(journal);
   const Parameters here = sim.parameters().to_parameters();
+  RunParameters run;
   Parameters there;
   try {
-    there = RunParameters::from_parameters(reader.parameters()).physics.to_parameters();
+    run = RunParameters::from_parameters(reader.parameters());
+    there = run.physics.to_parameters();
   } catch (const InputError& e) {
     throw InputError(journal + ": not the journal of the run in " + checkpoint + " (" + e.what() +
                      "); both are kept");
@@ -281,6 +284,7 @@ void check_journal(const std::string& journal, const std::string& checkpoint, co
   if (last > sim.step_count())
     throw InputError(journal + ": records up to step " + std::to_string(last) + ", past the checkpoint's step " +
                      std::to_string(sim.step_count()) + "; both are kept");
+  return run;
 }
 
 Started resume(const RunRequest& request, const std::string& journal, const std::string& checkpoint) {
@@ -296,13 +300,11 @@ Started resume(const RunRequest& request, const std::string& journal, const std:
   Started s;
   std::vector<std::int64_t> extra;
   s.sim.emplace(Simulation::load_checkpoint(checkpoint, extra));
-  if (extra.size() != 1) throw InputError(checkpoint + ": corrupt checkpoint schedule");
-  // The schedule is the journal's, as the run began.
-  s.schedule = RunParameters::from_parameters(StreamReader(journal).parameters()).output;
+  if (extra.size() != 1 || extra[0] < 0) throw InputError(checkpoint + ": corrupt checkpoint schedule");
+  // The schedule is the journal's, as the run began, once the journal is known to be the run's.
+  s.schedule = check_journal(journal, checkpoint, *s.sim, static_cast<std::uint64_t>(extra[0])).output;
   check_given(request.given, RunParameters{s.sim->parameters(), s.schedule}, "the resumed run");
   intervals(*s.sim, s.schedule);  // refuses a run that cannot be counted, before any change
-  if (extra[0] < 0) throw InputError(checkpoint + ": corrupt checkpoint schedule");
-  check_journal(journal, checkpoint, *s.sim, static_cast<std::uint64_t>(extra[0]));
   truncate_stream(journal, static_cast<std::uint64_t>(extra[0]));
   s.writer = std::make_unique<StreamWriter>(journal, Parameters{}, true);
   return s;

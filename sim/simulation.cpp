@@ -208,17 +208,17 @@ bool Simulation::close_step(Team& team, Thread& me, std::int64_t s, std::int64_t
   const int t = me.t;
   // The next step's cell, from this step's contact stress (the sum sum_stress takes).
   bool opened = s + 1 < steps;
+  const double area = m_box.area();  // this step's, before thread 0 commits the next
+  const double rate_gain = m_forces.rate_gain_sum() / area;
   if (opened) {
     try {
-      const double area = m_box.area();
-      me.box = m_control.next(m_box, m_forces.contact_sum(3) / area + me.kinetic_last,
-                              m_forces.rate_gain_sum() / area, me.start + s + 1, me.height_rate);
+      me.box = m_control.next(m_box, m_forces.contact_sum(3) / area + me.kinetic_last, rate_gain,
+                              me.start + s + 1, me.height_rate);
     } catch (...) {
       team.keep(std::current_exception(), t);
       opened = false;  // this step is still closed, then all threads stop
     }
   }
-  const double area = m_box.area();  // this step's, before thread 0 commits the next
   const double clock = team.now();
   if (opened) team.largest(t) = grain_pass<Pass::close_and_open>(team.first(t), team.last(t), me.box, false);
   else grain_pass<Pass::close>(team.first(t), team.last(t), m_box, true);
@@ -231,7 +231,7 @@ bool Simulation::close_step(Team& team, Thread& me, std::int64_t s, std::int64_t
   if (t == 0) {
     std::copy(total, total + 4, m_stress);
     std::copy(contact, contact + 4, m_contact_stress);
-    m_rate_gain = m_forces.rate_gain_sum() / area;
+    m_rate_gain = rate_gain;
     m_kinetic_before = me.kinetic_before;
     finish_step();
   }
