@@ -75,8 +75,9 @@ def spread_labels(ax, labels, log=False, gap=0.03):
     excess = placed[-1] - (to(high) - 0.5 * gap * span)
     if excess > 0:
         placed = [v - excess for v in placed]
+    left, right = ax.get_xlim()
     for (x, y, text, colour), v in zip(order, placed):
-        ax.annotate(text, (x, y), xytext=(x * 1.0 + 0.012 * np.diff(ax.get_xlim())[0], back(v)),
+        ax.annotate(text, (x, y), xytext=(x + 0.012 * (right - left), back(v)),
                     textcoords="data", fontsize=5, color=colour, va="center",
                     arrowprops=dict(arrowstyle="-", color=colour, lw=0.3, shrinkA=0, shrinkB=0))
 
