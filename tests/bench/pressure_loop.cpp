@@ -6,7 +6,8 @@
 // σ_yy's block error and spread, the lag-1 correlation of Ḣ from step to step (−1: the height
 // flips every step) and the spread of G Ḣ/H, the part of σ_yy that the cell's rate itself sets.
 //
-// Usage: pressure_loop [GRAINS [STRAIN [SCENE...]]]   (defaults 1000, 6, every scene)
+// Usage: pressure_loop [GRAINS [STRAIN [SCENE...]]]   (defaults 1000, 12, every scene: the run of
+// data/accuracy/pressure_loop.txt, docs/accuracy.md; at strain 6 the dilute start is still compacting)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -107,7 +108,7 @@ Sampled run(const Scene& scene, std::int64_t grains, double strain, bool explici
 
 int main(int argc, char** argv) {
   const std::int64_t grains = argc > 1 ? std::atoll(argv[1]) : 1000;
-  const double strain = argc > 2 ? std::atof(argv[2]) : 6.0;
+  const double strain = argc > 2 ? std::atof(argv[2]) : 12.0;
   const std::vector<Scene> scenes = {
       {"eta0", 0, 0.4, 0.1, 0.02, 50, "elastic", true},
       {"eta0_gP5", 0, 0.4, 0.1, 0.02, 5, "elastic", true},
