@@ -267,7 +267,7 @@ def curves_and_scales(runs, inertials, out, name, group, x, y, xlabel, ylabel, s
     b.legend(fontsize=7)
     rejected = any(line.get_marker() == "x" for line in b.get_lines())
     caption = ("(a) drawn where F > 0 on the log axis, each positive stretch on its own; "
-               if group == "correlation" else "(a) ") + "dashed: the exponential fit over its range. " + ERROR_BAR_NOTE + (
+               if group == "correlation" else "(a) ") + "dashed: the exponential fit over its range.\n" + ERROR_BAR_NOTE + (
         "; ×: fit rejected (not an exponential), drawn at 0" if rejected else "") + "."
     save(fig, out, name, caption=caption)
 
