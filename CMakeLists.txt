@@ -53,7 +53,7 @@ add_library(gs_lib STATIC
 )
 target_include_directories(gs_lib PUBLIC lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(gs_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(gs_lib PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB PUBLIC gs_warnings Boost::program_options)
+target_link_libraries(gs_lib PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB Boost::program_options PUBLIC gs_warnings)
 target_compile_definitions(gs_lib PRIVATE ${HDF5_DEFINITIONS})
 
 include(sim/sources.cmake)

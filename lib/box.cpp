@@ -115,4 +115,10 @@ Vec2 Box::from_fractional(Vec2 s) const {
   return {s.x * m_length + s.y * m_offset, s.y * m_height};
 }
 
+Vec2 Box::in_parallelogram(Vec2 r) const {
+  Vec2 s = to_fractional(r);
+  s.x -= std::floor(s.x);
+  return from_fractional(s);
+}
+
 }  // namespace gs

@@ -118,6 +118,9 @@ class Box {
 
   Vec2 to_fractional(Vec2 r) const;
   Vec2 from_fractional(Vec2 s) const;
+  /// The image of r inside the parallelogram spanned by a = (L, 0) and b = (δ, H) (its
+  /// fractional x wrapped into [0, 1), y kept): the cell as LAMMPS and OVITO draw a triclinic box.
+  Vec2 in_parallelogram(Vec2 r) const;
 
   /// True when r lies in the primary cell.
   bool contains(Vec2 r) const {

@@ -25,5 +25,5 @@ target_compile_options(gs_engine PRIVATE -fno-math-errno)
 set_source_files_properties(sim/integration.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_executable(gs_sim sim/main.cpp)
-target_link_libraries(gs_sim PRIVATE gs_engine)
+target_link_libraries(gs_sim PRIVATE gs_engine Boost::program_options)
 set_target_properties(gs_sim PROPERTIES OUTPUT_NAME gs-sim)

@@ -12,6 +12,7 @@
 #include "periodic_components.hpp"
 #include "profile.hpp"
 #include "rheology.hpp"
+#include "rheology_report.hpp"
 #include "tessellation.hpp"
 
 using namespace gs;

@@ -17,6 +17,7 @@
 #include "best_of.hpp"
 #include "network.hpp"
 #include "rheology.hpp"
+#include "run_parameters.hpp"
 
 namespace {
 

@@ -15,6 +15,8 @@
 #include "network.hpp"
 #include "options.hpp"
 #include "rheology.hpp"
+#include "run_parameters.hpp"
+#include "run_input.hpp"
 
 namespace gs::analyze {
 

@@ -1,4 +1,5 @@
-// Reading LAMMPS text dumps (dump atom/custom and dump local), one snapshot at a time.
+// LAMMPS text dumps (dump atom/custom and dump local): read one snapshot at a time, and
+// written, with the one convention for the triclinic box bounds (docs/trajectory-format.md).
 #pragma once
 
 #include <zlib.h>
@@ -6,9 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "frame.hpp"
 
 namespace gs::analyze {
 
@@ -62,5 +66,15 @@ class LammpsDumpReader {
   long m_line = 0, m_count = 0;
   std::int64_t m_step = -1;
 };
+
+/// One frame as a LAMMPS dump custom snapshot (read_dump, OVITO): ids from 1 (LAMMPS refuses
+/// id 0), positions inside the parallelogram cell, the box as LAMMPS's triclinic bounds (the
+/// rule that LammpsDumpReader undoes), ITEM: TIME first unless `time` is false (readers that
+/// want the 9-line header: MDAnalysis 2.4), the local solid fraction when tessellated.
+void write_lammps(std::ostream& out, const Frame& frame, bool time);
+
+/// The frame's contacts as a LAMMPS dump local snapshot (index id1 id2 fn ft overlap), grain
+/// ids as in write_lammps.
+void write_lammps_contacts(std::ostream& out, const Frame& frame, bool time);
 
 }  // namespace gs::analyze

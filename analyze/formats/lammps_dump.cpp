@@ -209,4 +209,54 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
   }
 }
 
+// Writing
+
+namespace {
+
+/// LAMMPS's triclinic bounds: xlo_bound = xlo + min(0, xy), xhi_bound = xhi + max(0, xy)
+/// (docs/trajectory-format.md, "Exports").
+void lammps_box(std::ostream& out, const Box& box) {
+  const double xy = box.offset();
+  out << "ITEM: BOX BOUNDS xy xz yz pp pp pp\n"
+      << std::min(0.0, xy) << " " << box.length() + std::max(0.0, xy) << " " << xy << "\n"
+      << 0.0 << " " << box.height() << " 0\n"
+      << "-0.5 0.5 0\n";
+}
+
+/// LAMMPS writes ITEM: TIME first (dump_modify time yes); readers that expect the 9-line header
+/// of a dump without it (MDAnalysis 2.4) want `time` false.
+void lammps_header(std::ostream& out, const Frame& frame, const char* count, std::size_t n, bool time) {
+  if (time) out << "ITEM: TIME\n" << frame.time << "\n";
+  out << "ITEM: TIMESTEP\n" << frame.step << "\nITEM: NUMBER OF " << count << "\n" << n << "\n";
+  lammps_box(out, frame.box);
+}
+
+}  // namespace
+
+/// One frame as a LAMMPS dump custom snapshot: ids from 1 (LAMMPS refuses id 0), the local
+/// solid fraction when the frame was tessellated.
+void write_lammps(std::ostream& out, const Frame& frame, bool time) {
+  const bool nu = !frame.local_solid_fraction.empty();
+  lammps_header(out, frame, "ATOMS", frame.size(), time);
+  out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz" << (nu ? " local_solid_fraction\n" : "\n");
+  for (std::size_t k = 0; k < frame.size(); ++k) {
+    const Vec2 r = frame.box.in_parallelogram(frame.position[k]);
+    out << frame.id[k] + 1 << " 1 " << r.x << " " << r.y << " 0 " << frame.velocity[k].x << " "
+        << frame.velocity[k].y << " 0 " << frame.radius[k] << " " << frame.mass[k] << " "
+        << frame.angular_velocity[k];
+    if (nu) out << " " << frame.local_solid_fraction[k];
+    out << "\n";
+  }
+}
+
+/// The contacts as a LAMMPS dump local snapshot, grain ids as in write_lammps.
+void write_lammps_contacts(std::ostream& out, const Frame& frame, bool time) {
+  const ContactList& c = frame.contacts;
+  lammps_header(out, frame, "ENTRIES", c.size(), time);
+  out << "ITEM: ENTRIES index id1 id2 fn ft overlap\n";
+  for (std::size_t k = 0; k < c.size(); ++k)
+    out << k + 1 << " " << frame.id[c.i[k]] + 1 << " " << frame.id[c.j[k]] + 1 << " "
+        << c.normal_force[k] << " " << c.tangential_force[k] << " " << c.overlap[k] << "\n";
+}
+
 }  // namespace gs::analyze

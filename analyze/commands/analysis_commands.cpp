@@ -18,6 +18,8 @@
 #include "options.hpp"
 #include "persistence.hpp"
 #include "rheology.hpp"
+#include "rheology_report.hpp"
+#include "run_input.hpp"
 #include "statistics.hpp"
 #include "stream.hpp"
 #include "tessellation.hpp"

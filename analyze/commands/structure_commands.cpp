@@ -13,6 +13,8 @@
 #include "options.hpp"
 #include "profile.hpp"
 #include "rheology.hpp"
+#include "run_parameters.hpp"
+#include "run_input.hpp"
 #include "statistics.hpp"
 #include "tessellation.hpp"
 #include "trajectory.hpp"

@@ -40,36 +40,4 @@ struct Rheology {
 Rheology steady_rheology(const std::vector<Observables>& samples, double inertial_number,
                          double cohesion_number);
 
-/// Reads the observables of the run at `path`; with `profile`, also its frames from the steady
-/// state on, for the flow state (a second reading: not for a stream on stdin, "-", whose
-/// state stays "unknown"). Throws InputError for fewer than 16 samples.
-Rheology measure_rheology(const std::string& path, bool profile = true);
-
-/// Where an analysis of a run's frames starts, and why: `--from-strain` when given; else the
-/// steady state that `rheology` detects; else (a stream on stdin, which cannot be read twice; a
-/// run without enough observables) its first frame. `basis` says which, for the reports.
-struct AnalysisStart {
-  double strain = -INFINITY;
-  std::string basis;
-};
-AnalysisStart analysis_start(const std::string& input, bool given, double strain);
-
-/// The value of a numeric run parameter, or fallback when it is absent or not a number.
-double numeric_parameter(const Parameters& p, const std::string& key, double fallback);
-
-/// Whether the run was imported from a contact dump with the normal force only (its
-/// /parameters say import_tangential_force = absent): σ_xy and μ* cannot be had from it.
-bool tangential_forces_absent(const Parameters& p);
-
-/// γ̇ of a run in reduced units (docs/notation.md: γ̇ = I sqrt(P/m) with m = P = 1), from its
-/// /parameters; NaN when they do not give it.
-double shear_rate_of(const Parameters& p);
-
-std::string rheology_json(const Rheology& r);
-
-/// A Rheology read back from the JSON that rheology_json wrote (`gs-analyze rheology --json`),
-/// so that `laws` can fit saved reports without reading the runs again. Throws InputError
-/// naming the file and the missing or malformed item.
-Rheology rheology_from_report(const std::string& path);
-
 }  // namespace gs::analyze

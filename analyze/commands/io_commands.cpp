@@ -15,10 +15,12 @@
 #include "commands.hpp"
 #include "error.hpp"
 #include "json.hpp"
+#include "lammps_dump.hpp"
 #include "lammps_import.hpp"
 #include "options.hpp"
 #include "stream.hpp"
 #include "trajectory.hpp"
+#include "xyz.hpp"
 
 namespace gs::analyze {
 
@@ -212,85 +214,6 @@ int cat(int argc, char** argv) {
   report_tail(*reader);
   return exit_ok;
 }
-
-namespace {
-
-/// Positions inside the parallelogram cell spanned by a = (L, 0), b = (δ, H), as OVITO and
-/// LAMMPS draw a triclinic cell.
-Vec2 in_parallelogram(const Box& box, Vec2 r) {
-  Vec2 s = box.to_fractional(r);
-  s.x -= std::floor(s.x);
-  return box.from_fractional(s);
-}
-
-/// LAMMPS's triclinic bounds: xlo_bound = xlo + min(0, xy), xhi_bound = xhi + max(0, xy)
-/// (docs/trajectory-format.md, "Exports").
-void lammps_box(std::ostream& out, const Box& box) {
-  const double xy = box.offset();
-  out << "ITEM: BOX BOUNDS xy xz yz pp pp pp\n"
-      << std::min(0.0, xy) << " " << box.length() + std::max(0.0, xy) << " " << xy << "\n"
-      << 0.0 << " " << box.height() << " 0\n"
-      << "-0.5 0.5 0\n";
-}
-
-/// LAMMPS writes ITEM: TIME first (dump_modify time yes); readers that expect the 9-line header
-/// of a dump without it (MDAnalysis 2.4) want `time` false.
-void lammps_header(std::ostream& out, const Frame& frame, const char* count, std::size_t n, bool time) {
-  if (time) out << "ITEM: TIME\n" << frame.time << "\n";
-  out << "ITEM: TIMESTEP\n" << frame.step << "\nITEM: NUMBER OF " << count << "\n" << n << "\n";
-  lammps_box(out, frame.box);
-}
-
-/// One frame as a LAMMPS dump custom snapshot: ids from 1 (LAMMPS refuses id 0), the local
-/// solid fraction when the frame was tessellated.
-void write_lammps(std::ostream& out, const Frame& frame, bool time) {
-  const bool nu = !frame.local_solid_fraction.empty();
-  lammps_header(out, frame, "ATOMS", frame.size(), time);
-  out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz" << (nu ? " local_solid_fraction\n" : "\n");
-  for (std::size_t k = 0; k < frame.size(); ++k) {
-    const Vec2 r = in_parallelogram(frame.box, frame.position[k]);
-    out << frame.id[k] + 1 << " 1 " << r.x << " " << r.y << " 0 " << frame.velocity[k].x << " "
-        << frame.velocity[k].y << " 0 " << frame.radius[k] << " " << frame.mass[k] << " "
-        << frame.angular_velocity[k];
-    if (nu) out << " " << frame.local_solid_fraction[k];
-    out << "\n";
-  }
-}
-
-/// The contacts as a LAMMPS dump local snapshot, grain ids as in write_lammps.
-void write_lammps_contacts(std::ostream& out, const Frame& frame, bool time) {
-  const ContactList& c = frame.contacts;
-  lammps_header(out, frame, "ENTRIES", c.size(), time);
-  out << "ITEM: ENTRIES index id1 id2 fn ft overlap\n";
-  for (std::size_t k = 0; k < c.size(); ++k)
-    out << k + 1 << " " << frame.id[c.i[k]] + 1 << " " << frame.id[c.j[k]] + 1 << " "
-        << c.normal_force[k] << " " << c.tangential_force[k] << " " << c.overlap[k] << "\n";
-}
-
-/// One frame as extended XYZ in ASE's names: species X (ASE's dummy element: a grain is no
-/// element), masses and momenta (get_velocities() divides the one by the other), radius, the
-/// local solid fraction when tessellated; the cell's third vector is a unit z, not periodic.
-void write_xyz(std::ostream& out, const Frame& frame) {
-  const bool nu = !frame.local_solid_fraction.empty();
-  const Box& box = frame.box;
-  out << frame.size() << "\n"
-      << "Lattice=\"" << box.length() << " 0 0 " << box.offset() << " " << box.height()
-      << " 0 0 0 1\" Origin=\"0 0 -0.5\" "
-      << "Properties=species:S:1:pos:R:3:masses:R:1:momenta:R:3:radius:R:1:omega:R:1:id:I:1"
-      << (nu ? ":local_solid_fraction:R:1" : "") << " Time=" << frame.time << " Step=" << frame.step
-      << " Strain=" << frame.strain << " pbc=\"T T F\"\n";
-  for (std::size_t k = 0; k < frame.size(); ++k) {
-    const Vec2 r = in_parallelogram(box, frame.position[k]);
-    const double m = frame.mass[k];
-    out << "X " << r.x << " " << r.y << " 0 " << m << " " << m * frame.velocity[k].x << " "
-        << m * frame.velocity[k].y << " 0 " << frame.radius[k] << " " << frame.angular_velocity[k]
-        << " " << frame.id[k];
-    if (nu) out << " " << frame.local_solid_fraction[k];
-    out << "\n";
-  }
-}
-
-}  // namespace
 
 int export_frames(int argc, char** argv) {
   po::options_description options("options");
