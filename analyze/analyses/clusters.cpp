@@ -273,4 +273,86 @@ void VoidRegions::add(Found found) {
   m_labels = std::move(found.labels);
 }
 
+namespace {
+
+double fraction_true(const std::vector<bool>& flags) {
+  if (flags.empty()) return NAN;
+  return double(std::count(flags.begin(), flags.end(), true)) / double(flags.size());
+}
+
+/// Histogram of positive values on bins whose edges grow by a factor 2 from `first`, counts
+/// divided by `per`.
+void log_histogram(const std::vector<double>& values, double first, double per,
+                   std::vector<double>& edges, std::vector<double>& counts) {
+  edges = {first};
+  counts.clear();
+  const double top = values.empty() ? first : *std::max_element(values.begin(), values.end());
+  while (edges.back() <= top) edges.push_back(2 * edges.back());
+  if (edges.size() < 2) edges.push_back(2 * first);
+  counts.assign(edges.size() - 1, 0.0);
+  for (double v : values) {
+    if (v < first) continue;
+    const auto k = std::upper_bound(edges.begin(), edges.end(), v) - edges.begin() - 1;
+    counts[std::min<std::size_t>(k, counts.size() - 1)] += 1.0 / per;
+  }
+}
+
+}  // namespace
+
+ClusterSummary ContactClusters::summary() const {
+  if (m_frames.empty()) throw InputError("no frame of clusters counted");
+  ClusterSummary s;
+  s.frames = m_frames.size();
+  s.frames_without_history = m_without_history;
+  s.from_strain = m_frames.front().strain;
+  s.to_strain = m_frames.back().strain;
+  const double per = double(m_frames.size());
+  s.frame_interval = m_frames.size() > 1 ? (s.to_strain - s.from_strain) / (per - 1) : NAN;
+  std::vector<double> spanning, count;
+  std::vector<bool> px, py;
+  for (const auto& f : m_frames) {
+    s.strain.push_back(f.strain);
+    s.mass_weighted_size_per_frame.push_back(f.mass_weighted_size);
+    s.largest_fraction_per_frame.push_back(f.largest_fraction);
+    spanning.push_back(f.percolating_fraction);
+    count.push_back(double(f.clusters));
+    px.push_back(f.percolates_x);
+    py.push_back(f.percolates_y);
+  }
+  s.mass_weighted_size = block_average(s.mass_weighted_size_per_frame);
+  s.largest_fraction = block_average(s.largest_fraction_per_frame);
+  s.clusters_per_frame = block_average(count);
+  s.percolating_mass_fraction = block_average(spanning);
+  s.percolates_x = fraction_true(px);
+  s.percolates_y = fraction_true(py);
+  for (std::size_t size = 1; size < m_histogram.size(); ++size)
+    if (m_histogram[size] > 0) {
+      s.sizes.push_back(double(size));
+      s.clusters_per_frame_of_size.push_back(m_histogram[size] / per);
+    }
+  s.lifetime = m_lifetimes;
+  return s;
+}
+
+VoidSummary VoidRegions::summary() const {
+  VoidSummary s;
+  s.threshold = m_threshold;
+  std::vector<double> largest, count;
+  std::vector<bool> vx, vy;
+  for (const auto& f : m_frames) {
+    s.void_fraction_per_frame.push_back(f.void_fraction);
+    largest.push_back(f.largest_area);
+    count.push_back(double(f.voids));
+    vx.push_back(f.spans_x);
+    vy.push_back(f.spans_y);
+  }
+  s.void_fraction = block_average(s.void_fraction_per_frame);
+  s.largest_area = block_average(largest);
+  s.voids_per_frame = block_average(count);
+  s.spans_x = fraction_true(vx);
+  s.spans_y = fraction_true(vy);
+  log_histogram(m_areas, 0.125, double(m_frames.size()), s.area_edges, s.voids_per_frame_of_area);
+  return s;
+}
+
 }  // namespace gs::analyze

@@ -12,6 +12,7 @@
 
 #include "frame.hpp"
 #include "periodic_components.hpp"
+#include "statistics.hpp"
 #include "tessellation.hpp"
 
 namespace gs::analyze {
@@ -56,8 +57,23 @@ struct ClusterLifetimes {
   double survival_per_frame = 0.0;
 };
 
+/// The clusters of a run over the frames counted (ContactClusters::summary): block-average
+/// estimates of the per-frame measures (statistics.hpp), the fraction of the frames in which a
+/// cluster spans the cell in x and in y, the number of clusters of each size per frame (the
+/// sizes that occur), the lifetimes, and the per-frame series.
+struct ClusterSummary {
+  std::size_t frames = 0, frames_without_history = 0;
+  double from_strain = NAN, to_strain = NAN;
+  double frame_interval = NAN;  ///< mean strain between counted frames (NaN for one frame)
+  Estimate mass_weighted_size, largest_fraction, clusters_per_frame, percolating_mass_fraction;
+  double percolates_x = NAN, percolates_y = NAN;
+  std::vector<double> sizes, clusters_per_frame_of_size;
+  ClusterLifetimes lifetime;
+  std::vector<double> strain, largest_fraction_per_frame, mass_weighted_size_per_frame;
+};
+
 /// Clusters of the contact network of a run, frame by frame (freud-like: configure in the
-/// constructor, add() each frame in order of strain, then read).
+/// constructor, add() each frame in order of strain, finish(), then summary() or read).
 class ContactClusters {
  public:
   /// min_duration: for BondRule::lasting, the strain over which a contact must have been present
@@ -93,6 +109,11 @@ class ContactClusters {
   /// Number of clusters of each size s (index s), summed over the frames.
   const std::vector<double>& size_histogram() const { return m_histogram; }
   const ClusterLifetimes& lifetimes() const { return m_lifetimes; }
+  BondRule rule() const { return m_rule; }
+  double min_duration() const { return m_min_duration; }
+  std::size_t tracked_size() const { return m_tracked_size; }
+  /// The summary over the frames counted, after finish(); InputError when none was counted.
+  ClusterSummary summary() const;
 
  private:
   bool bonds(const Frame& frame, std::size_t c);
@@ -147,6 +168,18 @@ struct VoidFrame {
   bool spans_y = false;
 };
 
+/// The voids of a run over its frames (VoidRegions::summary): block-average estimates of the
+/// per-frame measures, the fraction of the frames with a void layer spanning the cell in x
+/// and in y, the voids per frame by area on bins whose edges double from 1/8 d², and the
+/// per-frame void fraction.
+struct VoidSummary {
+  double threshold = NAN;
+  Estimate void_fraction, largest_area, voids_per_frame;
+  double spans_x = NAN, spans_y = NAN;
+  std::vector<double> area_edges, voids_per_frame_of_area;
+  std::vector<double> void_fraction_per_frame;
+};
+
 class VoidRegions {
  public:
   /// Throws UsageError unless 0 < threshold < 1.
@@ -169,6 +202,8 @@ class VoidRegions {
   const std::vector<double>& areas() const { return m_areas; }
   /// Void of each grain's cell in the last frame (UINT32_MAX: not a void cell).
   const std::vector<std::uint32_t>& labels() const { return m_labels; }
+  /// The summary over the frames added (none: empty estimates and NaN fractions).
+  VoidSummary summary() const;
 
  private:
   double m_threshold;

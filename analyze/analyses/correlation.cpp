@@ -274,4 +274,66 @@ ExponentialFit GrainCorrelation::fit(double fit_min, double floor) const {
   return fit_exponential(radii(), values(), fit_min, m_max_radius, floor, false);
 }
 
+LocalSolidFractionCorrelation::Method LocalSolidFractionCorrelation::parse_method(const std::string& name) {
+  if (name == "fft") return Method::fft;
+  if (name == "direct") return Method::direct;
+  if (name == "grains") return Method::grains;
+  throw UsageError("--method must be fft, direct or grains; got '" + name + "'");
+}
+
+const char* LocalSolidFractionCorrelation::method_name(Method method) {
+  return method == Method::fft ? "fft" : method == Method::direct ? "direct" : "grains";
+}
+
+LocalSolidFractionCorrelation::LocalSolidFractionCorrelation(Method method, double spacing, double max_radius)
+    : m_method(method), m_spacing(spacing) {
+  if (method == Method::grains)
+    m_pairs.emplace(spacing, max_radius);
+  else
+    m_field.emplace(spacing, max_radius,
+                    method == Method::fft ? SolidFractionCorrelation::Method::fft : SolidFractionCorrelation::Method::direct);
+}
+
+LocalSolidFractionCorrelation::Terms LocalSolidFractionCorrelation::terms(
+    const Frame& frame, const std::function<const RadicalTessellation&()>& tessellate) {
+  Terms t;
+  if (m_pairs && !frame.local_solid_fraction.empty()) {
+    t.grains = m_pairs->terms(frame, frame.local_solid_fraction);
+    return t;
+  }
+  const RadicalTessellation& tessellation = tessellate();
+  const std::vector<double>& nu =
+      frame.local_solid_fraction.empty() ? tessellation.solid_fractions() : frame.local_solid_fraction;
+  if (m_pairs)
+    t.grains = m_pairs->terms(frame, nu);
+  else
+    t.grid = m_field->terms(frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
+  return t;
+}
+
+void LocalSolidFractionCorrelation::add(const Terms& t, double strain) {
+  if (t.grains) m_pairs->add(*t.grains);
+  if (t.grid) m_field->add(*t.grid);
+  if (std::isnan(m_first_strain)) m_first_strain = strain;
+  m_last_strain = strain;
+}
+
+std::size_t LocalSolidFractionCorrelation::frames() const { return m_pairs ? m_pairs->frames() : m_field->frames(); }
+
+LocalSolidFractionCorrelation::Summary LocalSolidFractionCorrelation::summary(double fit_min) const {
+  Summary s;
+  s.method = m_method;
+  s.frames = frames();
+  if (s.frames == 0) throw InputError("no frame to correlate");
+  s.spacing = m_spacing;
+  s.from_strain = m_first_strain;
+  s.to_strain = m_last_strain;
+  const double fit_from = fit_min >= 0 ? fit_min : (m_pairs ? 1.0 : m_spacing);
+  s.fit = m_pairs ? m_pairs->fit(fit_from) : m_field->fit(fit_from);
+  s.radii = m_pairs ? m_pairs->radii() : m_field->radii();
+  s.values = m_pairs ? m_pairs->values() : m_field->values();
+  s.anisotropy = m_pairs ? NAN : m_field->anisotropy();
+  return s;
+}
+
 }  // namespace gs::analyze

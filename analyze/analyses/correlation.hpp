@@ -4,10 +4,13 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "frame.hpp"
 #include "statistics.hpp"
+#include "tessellation.hpp"
 
 namespace gs::analyze {
 
@@ -89,6 +92,52 @@ class GrainCorrelation {
   double m_bin, m_max_radius;
   std::size_t m_frames = 0;
   std::vector<double> m_sum, m_count;
+};
+
+/// F(R) of a run's local solid fraction by one of the three estimators (`gs-analyze
+/// correlate`): on the grid by FFT or by the direct sum (SolidFractionCorrelation), or over
+/// grain pairs (GrainCorrelation). A frame's ν_i are its own when an upstream tessellation left
+/// them in the frame, else its radical tessellation's (which the grid methods also use to
+/// sample the field).
+class LocalSolidFractionCorrelation {
+ public:
+  enum class Method { fft, direct, grains };
+  /// "fft", "direct" or "grains"; throws UsageError otherwise.
+  static Method parse_method(const std::string& name);
+  static const char* method_name(Method method);
+  /// spacing: the grid spacing (fft, direct) or the distance bin (grains), d. Throws
+  /// UsageError as the estimators do.
+  LocalSolidFractionCorrelation(Method method, double spacing, double max_radius);
+
+  struct Terms {
+    std::optional<GrainCorrelation::Terms> grains;
+    std::optional<SolidFractionCorrelation::Terms> grid;
+  };
+  /// One frame's terms; `tessellate` gives its tessellation and is called only when needed.
+  /// As SolidFractionCorrelation::terms, the first call must run alone.
+  Terms terms(const Frame& frame, const std::function<const RadicalTessellation&()>& tessellate);
+  /// Accumulates one frame's terms, the frame at `strain` (frames in order).
+  void add(const Terms& terms, double strain);
+  std::size_t frames() const;
+
+  struct Summary {
+    Method method = Method::fft;
+    std::size_t frames = 0;
+    double spacing = 0.0, from_strain = NAN, to_strain = NAN;
+    std::vector<double> radii, values;
+    double anisotropy = NAN;  ///< of the grid methods (NaN for grains)
+    ExponentialFit fit;
+  };
+  /// The frame-averaged F(R) and its fit from fit_min (< 0: one grid spacing; grains: 1 d,
+  /// past the contact peak); InputError when no frame was added.
+  Summary summary(double fit_min = -1.0) const;
+
+ private:
+  Method m_method;
+  double m_spacing;
+  std::optional<SolidFractionCorrelation> m_field;
+  std::optional<GrainCorrelation> m_pairs;
+  double m_first_strain = NAN, m_last_strain = NAN;
 };
 
 }  // namespace gs::analyze

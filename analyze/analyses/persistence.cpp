@@ -128,6 +128,20 @@ ExponentialFit ContactPersistence::fit(double floor) const {
   return fit_exponential(m_lags, m_values, m_lags[1], m_lags.back(), floor, false);
 }
 
+ContactPersistence::Summary ContactPersistence::summary(double floor) const {
+  Summary s;
+  s.frames = frames();
+  s.dropped_frames = m_dropped;
+  s.from_strain = m_frame_strain.empty() ? NAN : m_frame_strain.front();
+  s.frame_interval = m_lags.size() > 1 ? m_lags[1] : NAN;
+  s.too_coarse = too_coarse();
+  s.time_lags = m_time_lags;
+  s.strain_lags = m_lags;
+  s.values = m_values;
+  s.fit = fit(floor);
+  return s;
+}
+
 double collapse_difference(const ContactPersistence& reference, const ContactPersistence& other) {
   double largest = 0.0;
   const auto& x = other.strain_lags();

@@ -2,6 +2,7 @@
 // are also active at t + T, even if broken in between, averaged over time origins t.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,24 @@ class ContactPersistence {
   /// P(D) ≈ A exp(−D / D_p) from the first lag on, over the points with P > floor; A < 1
   /// measures the contacts lost within one frame interval (collisions).
   ExponentialFit fit(double floor = 0.05) const;
+
+  /// The coarsest frame interval (strain) at which D_p stays within its error bar
+  /// (docs/accuracy.md, "Persistence: frame interval": +2–3 % at 0.1, +13–18 % at 0.5).
+  static constexpr double needed_interval = 0.1;
+  /// After compute(): whether the frames lie further apart than needed_interval (by more than
+  /// 5 %), so that D_p comes out biased upwards.
+  bool too_coarse() const { return m_lags.size() > 1 && m_lags[1] > needed_interval * 1.05; }
+
+  /// The curve and its fit, after compute().
+  struct Summary {
+    std::size_t frames = 0, dropped_frames = 0;
+    double from_strain = NAN;    ///< of the first frame added
+    double frame_interval = NAN; ///< D of the first lag
+    bool too_coarse = false;
+    std::vector<double> time_lags, strain_lags, values;
+    ExponentialFit fit;
+  };
+  Summary summary(double floor = 0.05) const;
 
  private:
   /// Contact key → dense index; open addressing with linear probing, because a general hash

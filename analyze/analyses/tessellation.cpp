@@ -286,4 +286,30 @@ std::vector<double> brute_force_power_areas(const Frame& frame) {
   return areas;
 }
 
+TessellatedFrame tessellated_frame(const RadicalTessellation& t) {
+  return TessellatedFrame{t.solid_fractions(), t.hidden_count(), t.area_error(), t.used_margin()};
+}
+
+void TessellationStatistics::add(const TessellatedFrame& frame) {
+  TessellationSummary& s = m_summary;
+  ++s.frames;
+  s.hidden_grains += frame.hidden;
+  s.max_area_error = std::max(s.max_area_error, frame.area_error);
+  s.margin = frame.margin;
+  double sum = 0;
+  for (double nu : frame.solid_fractions) {
+    sum += nu;
+    if (nu > 0) s.min_local_solid_fraction = std::min(s.min_local_solid_fraction, nu);
+    s.max_local_solid_fraction = std::max(s.max_local_solid_fraction, nu);
+  }
+  m_mean_sum += sum / double(frame.solid_fractions.size());
+}
+
+TessellationSummary TessellationStatistics::summary() const {
+  if (m_summary.frames == 0) throw InputError("no frame to tessellate");
+  TessellationSummary s = m_summary;
+  s.mean_local_solid_fraction = m_mean_sum / double(s.frames);
+  return s;
+}
+
 }  // namespace gs::analyze

@@ -2,6 +2,7 @@
 // Regular_triangulation_2 (Epick, weights r²), periodic through image copies within a margin.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -112,6 +113,39 @@ class TessellationPool {
  private:
   std::vector<RadicalTessellation> m_workers;
   bool m_started = false;
+};
+
+/// One frame's cells as a run's summary takes them (TessellationStatistics): ν_i of every
+/// grain, the hidden grains, the relative area error and the margin used.
+struct TessellatedFrame {
+  std::vector<double> solid_fractions;
+  std::size_t hidden = 0;
+  double area_error = 0.0, margin = 0.0;
+};
+/// The part of a tessellation that outlives its workspace (for frames computed in parallel).
+TessellatedFrame tessellated_frame(const RadicalTessellation& tessellation);
+
+/// The tessellations of a run's frames (`gs-analyze tessellate`): frames, hidden grains, the
+/// largest area error, the mean over the frames of each frame's mean ν_i, the smallest
+/// positive and the largest ν_i, and the margin of the last frame.
+struct TessellationSummary {
+  std::size_t frames = 0, hidden_grains = 0;
+  double max_area_error = 0.0, mean_local_solid_fraction = NAN;
+  double min_local_solid_fraction = INFINITY, max_local_solid_fraction = 0.0, margin = 0.0;
+};
+class TessellationStatistics {
+ public:
+  /// margin: the one asked for (0: automatic), reported until a frame is added.
+  explicit TessellationStatistics(double margin = 0.0) { m_summary.margin = margin; }
+  /// Adds one frame's cells (frames in order).
+  void add(const TessellatedFrame& frame);
+  std::size_t frames() const { return m_summary.frames; }
+  /// The summary over the frames added; InputError when none was.
+  TessellationSummary summary() const;
+
+ private:
+  TessellationSummary m_summary;
+  double m_mean_sum = 0.0;
 };
 
 /// Power-cell areas by brute force: clips a large square around each grain by the half-planes of

@@ -175,36 +175,16 @@ int tessellate(int argc, char** argv) {
   }
   const unsigned workers = worker_count(threads);
   TessellationPool pool(margin, workers);
-  struct Cells {
-    std::vector<double> nu;
-    std::size_t hidden;
-    double area_error, margin;
-  };
-  std::size_t frames = 0, hidden = 0;
-  double worst_error = 0.0, mean_nu = 0.0, min_nu = INFINITY, max_nu = 0.0, used_margin = margin;
+  TessellationStatistics statistics(margin);
   FrameProgress progress(*reader);
-  map_frames<Cells>(
+  map_frames<TessellatedFrame>(
       *reader, workers,
-      [&](Frame& frame, unsigned worker) {
-        const RadicalTessellation& t = pool.compute(frame, worker);
-        return Cells{t.solid_fractions(), t.hidden_count(), t.area_error(), t.used_margin()};
-      },
-      [&](Record& record, std::optional<Cells>& cells) {
+      [&](Frame& frame, unsigned worker) { return tessellated_frame(pool.compute(frame, worker)); },
+      [&](Record& record, std::optional<TessellatedFrame>& cells) {
         progress.tick(record);
         if (cells) {
-          auto& frame = std::get<Frame>(record);
-          ++frames;
-          hidden += cells->hidden;
-          worst_error = std::max(worst_error, cells->area_error);
-          used_margin = cells->margin;
-          double sum = 0;
-          for (double nu : cells->nu) {
-            sum += nu;
-            if (nu > 0) min_nu = std::min(min_nu, nu);
-            max_nu = std::max(max_nu, nu);
-          }
-          mean_nu += sum / double(frame.size());
-          frame.local_solid_fraction = std::move(cells->nu);
+          statistics.add(*cells);
+          std::get<Frame>(record).local_solid_fraction = std::move(cells->solid_fractions);
         }
         if (writer) writer->write(record);
       });
@@ -213,26 +193,26 @@ int tessellate(int argc, char** argv) {
     writer->close();
   }
   report_tail(*reader);
-  if (frames == 0) throw InputError(reader->source() + ": no frame to tessellate");
-  mean_nu /= double(frames);
+  if (statistics.frames() == 0) throw InputError(reader->source() + ": no frame to tessellate");
+  const TessellationSummary t = statistics.summary();
   if (output == "-") return exit_ok;  // stdout carries the frames
   if (vm.count("json")) {
     std::cout << Json()
-                     .integer("frames", static_cast<long long>(frames))
-                     .integer("hidden_grains", static_cast<long long>(hidden))
-                     .number("max_area_error", worst_error)
-                     .number("mean_local_solid_fraction", mean_nu)
-                     .number("min_local_solid_fraction", min_nu)
-                     .number("max_local_solid_fraction", max_nu)
-                     .number("margin", used_margin)
+                     .integer("frames", static_cast<long long>(t.frames))
+                     .integer("hidden_grains", static_cast<long long>(t.hidden_grains))
+                     .number("max_area_error", t.max_area_error)
+                     .number("mean_local_solid_fraction", t.mean_local_solid_fraction)
+                     .number("min_local_solid_fraction", t.min_local_solid_fraction)
+                     .number("max_local_solid_fraction", t.max_local_solid_fraction)
+                     .number("margin", t.margin)
                      .str()
               << "\n";
   } else {
-    std::cout << std::setprecision(6) << "frames                " << frames << "\n"
-              << "hidden grains         " << hidden << "\n"
-              << "max |sum A - LH|/LH   " << worst_error << "\n"
-              << "mean nu_i             " << mean_nu << "\n"
-              << "nu_i range            " << min_nu << " .. " << max_nu << "\n";
+    std::cout << std::setprecision(6) << "frames                " << t.frames << "\n"
+              << "hidden grains         " << t.hidden_grains << "\n"
+              << "max |sum A - LH|/LH   " << t.max_area_error << "\n"
+              << "mean nu_i             " << t.mean_local_solid_fraction << "\n"
+              << "nu_i range            " << t.min_local_solid_fraction << " .. " << t.max_local_solid_fraction << "\n";
   }
   return exit_ok;
 }
@@ -262,98 +242,56 @@ int correlate(int argc, char** argv) {
                          "and radially averaged, and the correlation length L_c of a fit A exp(-R/L_c) (amplitude A free: F is not a pure exponential below a grain).",
              options, positional, vm))
     return exit_ok;
-  if (method != "fft" && method != "direct" && method != "grains")
-    throw UsageError("--method must be fft, direct or grains; got '" + method + "'");
+  const auto chosen = LocalSolidFractionCorrelation::parse_method(method);
   require_positive("--spacing", spacing);
   require_positive("--max-radius", max_radius);
   if (vm.count("fit-min") && !(fit_min >= 0 && std::isfinite(fit_min)))
     throw UsageError("--fit-min must be >= 0 and finite; got " + show(fit_min));
   const AnalysisStart start = analysis_start(input, vm.count("from-strain") > 0, from_strain);
-  const bool grains = method == "grains";
-  if (grains && !vm.count("spacing")) spacing = 0.1;
+  if (chosen == LocalSolidFractionCorrelation::Method::grains && !vm.count("spacing")) spacing = 0.1;
   auto reader = open_reader(input);
-  std::optional<SolidFractionCorrelation> field;
-  std::optional<GrainCorrelation> pairs;
-  if (grains)
-    pairs.emplace(spacing, max_radius);
-  else
-    field.emplace(spacing, max_radius,
-                  method == "fft" ? SolidFractionCorrelation::Method::fft
-                                  : SolidFractionCorrelation::Method::direct);
+  LocalSolidFractionCorrelation correlation(chosen, spacing, max_radius);
   const unsigned workers = worker_count(threads);
   TessellationPool pool(margin, workers);
-  // A frame's terms (grains or grid); none before --from-strain.
-  struct Terms {
-    std::optional<GrainCorrelation::Terms> grains;
-    std::optional<SolidFractionCorrelation::Terms> grid;
-  };
-  double first_strain = NAN, last_strain = NAN;
   FrameProgress progress(*reader);
+  using Terms = LocalSolidFractionCorrelation::Terms;
   map_frames<Terms>(
       *reader, workers,
       [&](Frame& frame, unsigned worker) {
-        Terms t;
-        // ν_i from an upstream `tessellate` is used as given; else (and for the grid
-        // methods' cells) our own tessellation.
-        if (grains && !frame.local_solid_fraction.empty()) {
-          t.grains = pairs->terms(frame, frame.local_solid_fraction);
-          return t;
-        }
-        const RadicalTessellation& tessellation = pool.compute(frame, worker);
-        const std::vector<double>& nu =
-            frame.local_solid_fraction.empty() ? tessellation.solid_fractions() : frame.local_solid_fraction;
-        if (grains)
-          t.grains = pairs->terms(frame, nu);
-        else
-          t.grid = field->terms(frame, [&](Vec2 r) { return nu[tessellation.locate(r)]; });
-        return t;
+        return correlation.terms(frame, [&]() -> const RadicalTessellation& { return pool.compute(frame, worker); });
       },
       [&](Record& record, std::optional<Terms>& t) {
         progress.tick(record);
-        if (t && t->grains) pairs->add(*t->grains);
-        if (t && t->grid) field->add(*t->grid);
-        if (const auto* f = std::get_if<Frame>(&record); f && t) {
-          if (std::isnan(first_strain)) first_strain = f->strain;
-          last_strain = f->strain;
-        }
+        if (t) correlation.add(*t, std::get<Frame>(record).strain);
       },
       [&](const Frame& frame) { return frame.strain >= start.strain; });
   report_tail(*reader);
-  const std::size_t frames = grains ? pairs->frames() : field->frames();
-  if (frames == 0) throw InputError(reader->source() + ": no frame to correlate");
-  const double fit_from = fit_min >= 0 ? fit_min : (grains ? 1.0 : spacing);
-  const auto fit = grains ? pairs->fit(fit_from) : field->fit(fit_from);
-  const auto radii = grains ? pairs->radii() : field->radii();
-  const auto values = grains ? pairs->values() : field->values();
-  const double anisotropy = grains ? NAN : field->anisotropy();
+  if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
+  const auto s = correlation.summary(vm.count("fit-min") ? fit_min : -1.0);
   if (vm.count("json")) {
     std::cout << Json()
-                     .integer("frames", static_cast<long long>(frames))
-                     .number("from_strain", first_strain)
-                     .number("to_strain", last_strain)
+                     .integer("frames", static_cast<long long>(s.frames))
+                     .number("from_strain", s.from_strain)
+                     .number("to_strain", s.to_strain)
                      .text("frames_from", start.basis)
                      .text("method", method)
                      .number("spacing", spacing)
-                     .array("R", radii)
-                     .array("F", values)
-                     .number("anisotropy", anisotropy)
-                     .object("correlation_length", fit_json(fit))
+                     .array("R", s.radii)
+                     .array("F", s.values)
+                     .number("anisotropy", s.anisotropy)
+                     .object("correlation_length", fit_json(s.fit))
                      .str()
               << "\n";
     return exit_ok;
   }
-  std::cout << "# frames " << frames << " (strain " << brief(first_strain) << " to " << brief(last_strain)
+  std::cout << "# frames " << s.frames << " (strain " << brief(s.from_strain) << " to " << brief(s.to_strain)
             << ", from " << start.basis << "), method " << method << ", spacing "
-            << spacing << ", anisotropy " << anisotropy << "\n# ";
-  print_fit(std::cout, "L_c", fit);
+            << spacing << ", anisotropy " << s.anisotropy << "\n# ";
+  print_fit(std::cout, "L_c", s.fit);
   std::cout << "# R F(R)\n" << std::setprecision(6);
-  for (std::size_t k = 0; k < radii.size(); ++k) std::cout << radii[k] << " " << values[k] << "\n";
+  for (std::size_t k = 0; k < s.radii.size(); ++k) std::cout << s.radii[k] << " " << s.values[k] << "\n";
   return exit_ok;
 }
-
-/// The coarsest frame interval (strain) at which D_p stays within its error bar
-/// (docs/accuracy.md, "Persistence: frame interval": +2–3 % at 0.1, +13–18 % at 0.5).
-constexpr double persistence_interval = 0.1;
 
 int persistence(int argc, char** argv) {
   po::options_description options("options");
@@ -377,37 +315,31 @@ int persistence(int argc, char** argv) {
   if (max_lag < 0) throw UsageError("--max-lag must be >= 0 (0: half the frames); got " + std::to_string(max_lag));
   if (!(floor > 0 && floor < 1)) throw UsageError("--floor must be in (0, 1); got " + show(floor));
   std::vector<ContactPersistence> curves;
+  std::vector<ContactPersistence::Summary> summaries;
   std::vector<std::string> names;
   std::vector<AnalysisStart> starts;
-  std::vector<double> first_strains;
   for (const auto& in : inputs) {
     starts.push_back(analysis_start(in, vm.count("from-strain") > 0, from_strain));
     auto reader = open_reader(in);
     ContactPersistence p(static_cast<std::size_t>(max_lag));
-    double first = NAN;
     while (auto record = reader->next())
-      if (const auto* f = std::get_if<Frame>(&*record)) {
-        if (f->strain < starts.back().strain) continue;
-        if (std::isnan(first)) first = f->strain;
-        p.add(*f);
-      }
-    first_strains.push_back(first);
+      if (const auto* f = std::get_if<Frame>(&*record); f && f->strain >= starts.back().strain) p.add(*f);
     report_tail(*reader);
     try {
       p.compute();
     } catch (const InputError& e) {
       throw InputError(reader->source() + ": " + e.what());
     }
-    if (p.dropped_frames())
+    const auto s = p.summary(floor);
+    if (s.dropped_frames)
       std::cerr << "gs-analyze: note: " << reader->source() << ": left out the last "
-                << p.dropped_frames() << " frame(s), off the even time spacing\n";
-    // The frame interval biases D_p upwards (docs/accuracy.md, "Persistence: frame interval").
-    const auto& lags = p.strain_lags();
-    if (lags.size() > 1 && lags[1] > persistence_interval * 1.05)
-      std::cerr << "gs-analyze: warning: " << reader->source() << ": frames every " << brief(lags[1])
-                << " of strain, coarser than the " << persistence_interval
+                << s.dropped_frames << " frame(s), off the even time spacing\n";
+    if (s.too_coarse)
+      std::cerr << "gs-analyze: warning: " << reader->source() << ": frames every " << brief(s.frame_interval)
+                << " of strain, coarser than the " << ContactPersistence::needed_interval
                 << " that P(D) needs: D_p comes out biased upwards (+13-18 % at 0.5; docs/accuracy.md); "
                    "write frames every 0.1 (gs-sim --frame-every 0.1)\n";
+    summaries.push_back(s);
     curves.push_back(std::move(p));
     names.push_back(reader->source());
   }
@@ -419,13 +351,13 @@ int persistence(int argc, char** argv) {
     for (std::size_t c = 0; c < curves.size(); ++c)
       runs.push_back(Json()
                          .text("source", names[c])
-                         .integer("frames", static_cast<long long>(curves[c].frames()))
-                         .number("from_strain", first_strains[c])
+                         .integer("frames", static_cast<long long>(summaries[c].frames))
+                         .number("from_strain", summaries[c].from_strain)
                          .text("frames_from", starts[c].basis)
-                         .array("T", curves[c].time_lags())
-                         .array("D", curves[c].strain_lags())
-                         .array("P", curves[c].values())
-                         .object("persistence_strain", fit_json(curves[c].fit(floor))));
+                         .array("T", summaries[c].time_lags)
+                         .array("D", summaries[c].strain_lags)
+                         .array("P", summaries[c].values)
+                         .object("persistence_strain", fit_json(summaries[c].fit)));
     Json report;
     report.objects("runs", runs);
     if (curves.size() > 1) report.number("collapse_max_difference", collapse).boolean("collapse", collapse < 0.05);
@@ -433,13 +365,13 @@ int persistence(int argc, char** argv) {
     return exit_ok;
   }
   for (std::size_t c = 0; c < curves.size(); ++c) {
-    std::cout << "# " << names[c] << ": " << curves[c].frames() << " frames from strain "
-              << brief(first_strains[c]) << " (" << starts[c].basis << "); ";
-    print_fit(std::cout, "D_p", curves[c].fit(floor));
+    const auto& s = summaries[c];
+    std::cout << "# " << names[c] << ": " << s.frames << " frames from strain " << brief(s.from_strain) << " ("
+              << starts[c].basis << "); ";
+    print_fit(std::cout, "D_p", s.fit);
     std::cout << "# T D=shear_rate*T P\n" << std::setprecision(6);
-    for (std::size_t k = 0; k < curves[c].values().size(); ++k)
-      std::cout << curves[c].time_lags()[k] << " " << curves[c].strain_lags()[k] << " "
-                << curves[c].values()[k] << "\n";
+    for (std::size_t k = 0; k < s.values.size(); ++k)
+      std::cout << s.time_lags[k] << " " << s.strain_lags[k] << " " << s.values[k] << "\n";
   }
   if (curves.size() > 1)
     std::cout << "# collapse: max |P_a(D) - P_b(D)| = " << collapse

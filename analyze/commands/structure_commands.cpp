@@ -23,29 +23,90 @@ namespace gs::analyze {
 
 namespace {
 
-Json estimate_json(const std::vector<double>& series) {
-  const Estimate e = block_average(series);
-  return Json().number("mean", e.mean).number("error", e.error);
+Json estimate_json(const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error); }
+
+/// The JSON of `clusters --json`; with `labels`, the last frame's cluster (and void) of each grain.
+Json clusters_json(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,
+                   const VoidRegions* regions, bool labels) {
+  const ClusterLifetimes& life = s.lifetime;
+  Json out;
+  out.text("source", source)
+      .text("bond_rule", bond_rule_name(clusters.rule()))
+      .number("duration", clusters.rule() == BondRule::lasting ? clusters.min_duration() : NAN)
+      .number("from_strain", s.from_strain)
+      .number("to_strain", s.to_strain)
+      .number("frames", double(s.frames))
+      .integer("frames_without_history", static_cast<long long>(s.frames_without_history))
+      .object("mass_weighted_size", estimate_json(s.mass_weighted_size))
+      .object("largest_fraction", estimate_json(s.largest_fraction))
+      .object("clusters_per_frame", estimate_json(s.clusters_per_frame))
+      .object("percolating_mass_fraction", estimate_json(s.percolating_mass_fraction))
+      .number("percolates_x", s.percolates_x)
+      .number("percolates_y", s.percolates_y)
+      .object("size_distribution", Json().array("size", s.sizes).array("clusters_per_frame", s.clusters_per_frame_of_size))
+      .object("lifetime", Json()
+                              .integer("tracked_size", static_cast<long long>(clusters.tracked_size()))
+                              .integer("completed", static_cast<long long>(life.completed))
+                              .integer("censored", static_cast<long long>(life.censored))
+                              .number("mean", life.mean)
+                              .number("size_weighted_mean", life.size_weighted_mean)
+                              .number("longest", life.longest)
+                              .number("survival_per_frame", life.survival_per_frame)
+                              .number("frame_interval", s.frame_interval))
+      .array("strain", s.strain)
+      .array("largest_fraction_per_frame", s.largest_fraction_per_frame)
+      .array("mass_weighted_size_per_frame", s.mass_weighted_size_per_frame);
+  if (regions) {
+    const VoidSummary v = regions->summary();
+    out.object("voids", Json()
+                            .number("threshold", v.threshold)
+                            .object("void_fraction", estimate_json(v.void_fraction))
+                            .object("largest_area", estimate_json(v.largest_area))
+                            .object("voids_per_frame", estimate_json(v.voids_per_frame))
+                            .number("spans_x", v.spans_x)
+                            .number("spans_y", v.spans_y)
+                            .object("area_distribution",
+                                    Json().array("edges", v.area_edges).array("voids_per_frame", v.voids_per_frame_of_area))
+                            .array("void_fraction_per_frame", v.void_fraction_per_frame));
+  }
+  if (labels) {
+    auto as_doubles = [](const std::vector<std::uint32_t>& v) {
+      std::vector<double> d;
+      for (auto x : v) d.push_back(x == UINT32_MAX ? -1.0 : double(x));
+      return d;
+    };
+    std::vector<double> spans;
+    for (auto l : clusters.labels()) {
+      const auto& c = clusters.components()[l];
+      spans.push_back(c.spans_x || c.spans_y ? 1.0 : 0.0);
+    }
+    Json last;
+    last.number("strain", s.to_strain).array("cluster", as_doubles(clusters.labels())).array("cluster_spans", spans);
+    if (regions) last.array("void", as_doubles(regions->labels()));
+    out.object("last_frame", last);
+  }
+  return out;
 }
 
-double fraction_true(const std::vector<bool>& flags) {
-  if (flags.empty()) return NAN;
-  return double(std::count(flags.begin(), flags.end(), true)) / double(flags.size());
-}
-
-/// Histogram of positive values on bins whose edges grow by a factor 2 from `first`.
-void log_histogram(const std::vector<double>& values, double first, double per,
-                   std::vector<double>& edges, std::vector<double>& counts) {
-  edges = {first};
-  counts.clear();
-  const double top = values.empty() ? first : *std::max_element(values.begin(), values.end());
-  while (edges.back() <= top) edges.push_back(2 * edges.back());
-  if (edges.size() < 2) edges.push_back(2 * first);
-  counts.assign(edges.size() - 1, 0.0);
-  for (double v : values) {
-    if (v < first) continue;
-    const auto k = std::upper_bound(edges.begin(), edges.end(), v) - edges.begin() - 1;
-    counts[std::min<std::size_t>(k, counts.size() - 1)] += 1.0 / per;
+void print_clusters(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,
+                    const VoidRegions* regions) {
+  const ClusterLifetimes& life = s.lifetime;
+  std::cout << std::setprecision(5) << "source                 " << source << "\n"
+            << "bond rule              " << bond_rule_name(clusters.rule()) << "\n"
+            << "frames                 " << s.frames << " (strain " << s.from_strain << " .. " << s.to_strain << ")\n"
+            << "mass-weighted size     " << s.mass_weighted_size.mean << " ± " << s.mass_weighted_size.error
+            << " grains\n"
+            << "largest cluster        " << s.largest_fraction.mean << " ± " << s.largest_fraction.error << " of N\n"
+            << "percolates in x / y    " << s.percolates_x << " / " << s.percolates_y << " of the frames\n"
+            << "lifetime (>= " << clusters.tracked_size() << " grains) " << life.mean << " strain mean, "
+            << life.size_weighted_mean << " size-weighted (" << life.completed << " completed, " << life.censored
+            << " censored)\n";
+  if (regions) {
+    const VoidSummary v = regions->summary();
+    std::cout << "void fraction          " << v.void_fraction.mean << " ± " << v.void_fraction.error << " (nu_i < "
+              << v.threshold << ")\n"
+              << "largest void           " << v.largest_area.mean << " ± " << v.largest_area.error << " d^2\n"
+              << "void spans x / y       " << v.spans_x << " / " << v.spans_y << " of the frames\n";
   }
 }
 
@@ -118,123 +179,19 @@ int clusters(int argc, char** argv) {
       [&](const Frame& frame) { return frame.strain >= start; });
   report_tail(*reader);
   clusters.finish();
-  const auto& frames = clusters.frames();
   if (clusters.frames_without_history() > 0)
     std::cerr << "gs-analyze: note: " << reader->source() << ": left out the first "
               << clusters.frames_without_history() << " frame(s) analysed, less than --duration "
               << duration << " after the run's first frame (their lasting bonds are unknown)\n";
-  if (frames.empty()) throw InputError(reader->source() + ": no frame at strain >= " + show(start) +
-                                       (clusters.frames_without_history() ? " with a --duration of history before it" : ""));
-  std::vector<double> size, largest, spanning, count;
-  std::vector<bool> px, py;
-  for (const auto& f : frames) {
-    size.push_back(f.mass_weighted_size);
-    largest.push_back(f.largest_fraction);
-    spanning.push_back(f.percolating_fraction);
-    count.push_back(double(f.clusters));
-    px.push_back(f.percolates_x);
-    py.push_back(f.percolates_y);
-  }
-  const double per = double(frames.size());
-  std::vector<double> sizes, per_frame;
-  const auto& histogram = clusters.size_histogram();
-  for (std::size_t s = 1; s < histogram.size(); ++s)
-    if (histogram[s] > 0) {
-      sizes.push_back(double(s));
-      per_frame.push_back(histogram[s] / per);
-    }
-  const auto& life = clusters.lifetimes();
-  const Json lifetime =
-      Json()
-          .integer("tracked_size", static_cast<long long>(tracked))
-          .integer("completed", static_cast<long long>(life.completed))
-          .integer("censored", static_cast<long long>(life.censored))
-          .number("mean", life.mean)
-          .number("size_weighted_mean", life.size_weighted_mean)
-          .number("longest", life.longest)
-          .number("survival_per_frame", life.survival_per_frame)
-          .number("frame_interval", frames.size() > 1 ? (frames.back().strain - frames.front().strain) / (per - 1) : NAN);
-  Json out;
-  out.text("source", reader->source())
-      .text("bond_rule", bond_rule_name(rule))
-      .number("duration", rule == BondRule::lasting ? duration : NAN)
-      .number("from_strain", frames.front().strain)
-      .number("to_strain", frames.back().strain)
-      .number("frames", per)
-      .integer("frames_without_history", static_cast<long long>(clusters.frames_without_history()))
-      .object("mass_weighted_size", estimate_json(size))
-      .object("largest_fraction", estimate_json(largest))
-      .object("clusters_per_frame", estimate_json(count))
-      .object("percolating_mass_fraction", estimate_json(spanning))
-      .number("percolates_x", fraction_true(px))
-      .number("percolates_y", fraction_true(py))
-      .object("size_distribution", Json().array("size", sizes).array("clusters_per_frame", per_frame))
-      .object("lifetime", lifetime)
-      .array("strain", [&] { std::vector<double> v; for (const auto& f : frames) v.push_back(f.strain); return v; }())
-      .array("largest_fraction_per_frame", largest)
-      .array("mass_weighted_size_per_frame", size);
-  std::vector<double> void_fraction, void_largest, void_count;
-  std::vector<bool> vx, vy;
-  std::vector<double> edges, counts;
-  if (voids) {
-    for (const auto& f : regions.frames()) {
-      void_fraction.push_back(f.void_fraction);
-      void_largest.push_back(f.largest_area);
-      void_count.push_back(double(f.voids));
-      vx.push_back(f.spans_x);
-      vy.push_back(f.spans_y);
-    }
-    log_histogram(regions.areas(), 0.125, per, edges, counts);
-    out.object("voids", Json()
-                         .number("threshold", threshold)
-                         .object("void_fraction", estimate_json(void_fraction))
-                         .object("largest_area", estimate_json(void_largest))
-                         .object("voids_per_frame", estimate_json(void_count))
-                         .number("spans_x", fraction_true(vx))
-                         .number("spans_y", fraction_true(vy))
-                         .object("area_distribution", Json().array("edges", edges).array("voids_per_frame", counts))
-                         .array("void_fraction_per_frame", void_fraction));
-  }
-  if (vm.count("labels")) {
-    auto as_doubles = [](const std::vector<std::uint32_t>& v) {
-      std::vector<double> d;
-      for (auto x : v) d.push_back(x == UINT32_MAX ? -1.0 : double(x));
-      return d;
-    };
-    std::vector<double> spans;
-    for (auto l : clusters.labels()) {
-      const auto& c = clusters.components()[l];
-      spans.push_back(c.spans_x || c.spans_y ? 1.0 : 0.0);
-    }
-    Json last;
-    last.number("strain", frames.back().strain).array("cluster", as_doubles(clusters.labels()))
-        .array("cluster_spans", spans);
-    if (voids) last.array("void", as_doubles(regions.labels()));
-    out.object("last_frame", last);
-  }
-  if (vm.count("json")) {
-    std::cout << out.str() << "\n";
-    return exit_ok;
-  }
-  const Estimate s = block_average(size), l = block_average(largest);
-  std::cout << std::setprecision(5) << "source                 " << reader->source() << "\n"
-            << "bond rule              " << bond_rule_name(rule) << "\n"
-            << "frames                 " << frames.size() << " (strain " << frames.front().strain
-            << " .. " << frames.back().strain << ")\n"
-            << "mass-weighted size     " << s.mean << " ± " << s.error << " grains\n"
-            << "largest cluster        " << l.mean << " ± " << l.error << " of N\n"
-            << "percolates in x / y    " << fraction_true(px) << " / " << fraction_true(py)
-            << " of the frames\n"
-            << "lifetime (>= " << tracked << " grains) " << life.mean << " strain mean, "
-            << life.size_weighted_mean << " size-weighted (" << life.completed << " completed, "
-            << life.censored << " censored)\n";
-  if (voids) {
-    const Estimate v = block_average(void_fraction), a = block_average(void_largest);
-    std::cout << "void fraction          " << v.mean << " ± " << v.error << " (nu_i < " << threshold << ")\n"
-              << "largest void           " << a.mean << " ± " << a.error << " d^2\n"
-              << "void spans x / y       " << fraction_true(vx) << " / " << fraction_true(vy)
-              << " of the frames\n";
-  }
+  if (clusters.frames().empty())
+    throw InputError(reader->source() + ": no frame at strain >= " + show(start) +
+                     (clusters.frames_without_history() ? " with a --duration of history before it" : ""));
+  const ClusterSummary summary = clusters.summary();
+  const VoidRegions* found_voids = voids ? &regions : nullptr;
+  if (vm.count("json"))
+    std::cout << clusters_json(reader->source(), clusters, summary, found_voids, vm.count("labels") > 0).str() << "\n";
+  else
+    print_clusters(reader->source(), clusters, summary, found_voids);
   return exit_ok;
 }
 
