@@ -125,6 +125,84 @@ struct Totals {
 
 }  // namespace
 
+namespace {
+
+/// P(f_n/⟨f_n⟩) of a frame, over the range of its own bins (none when ⟨f_n⟩ ≤ 0: not
+/// normalisable); out.mean_normal_force must be set.
+void normal_force_histogram(const Frame& frame, double force_bin, NetworkFrame& out) {
+  if (!(out.mean_normal_force > 0)) return;
+  const ContactList& c = frame.contacts;
+  const double scale = 1.0 / (out.mean_normal_force * force_bin);
+  double low = INFINITY, high = -INFINITY;
+  for (double fn : c.normal_force) {
+    low = std::min(low, fn);
+    high = std::max(high, fn);
+  }
+  out.force_first = static_cast<std::int64_t>(std::floor(low * scale));
+  const auto last = static_cast<std::int64_t>(std::floor(high * scale));
+  if (last - out.force_first >= 10000000)
+    throw InputError("frame at step " + std::to_string(frame.step) + ": f_n/<f_n> spans " +
+                     show((high - low) / out.mean_normal_force) + ", more than 10^7 bins of --force-bin " +
+                     show(force_bin));
+  out.force_histogram.assign(static_cast<std::size_t>(last - out.force_first + 1), 0.0);
+  for (double fn : c.normal_force)
+    out.force_histogram[static_cast<std::size_t>(static_cast<std::int64_t>(std::floor(fn * scale)) - out.force_first)] += 1.0;
+}
+
+/// One contact's friction mobilisation |f_t| / (μ f_limit) into the frame's counts (the limit known).
+void count_mobilisation(const FrictionLimit& friction, double fn, double ft, double overlap, NetworkFrame& out) {
+  const double limit = friction.friction * (friction.total ? std::max(fn, 0.0) : friction.stiffness * overlap);
+  if (limit > 0) {
+    const double mobilised = std::abs(ft) / limit;
+    ++out.frictioned;
+    out.sliding += mobilised >= 1.0 - 1e-9;
+    const std::size_t mb = out.mobilisation_histogram.size();
+    out.mobilisation_histogram[std::min(mb - 1, static_cast<std::size_t>(mobilised * double(mb)))] += 1.0;
+  } else {
+    ++out.unfrictioned;
+  }
+}
+
+/// Rattlers (fewer than two contacts), the contacts between two others and the coordinations.
+void count_rattlers(const Frame& frame, const std::vector<std::uint32_t>& degree, NetworkFrame& out) {
+  const ContactList& c = frame.contacts;
+  const std::size_t n = frame.size(), m = c.size();
+  std::size_t between = 0;
+  for (std::size_t e = 0; e < m; ++e) between += degree[c.i[e]] >= 2 && degree[c.j[e]] >= 2;
+  for (std::size_t k = 0; k < n; ++k) out.rattlers += degree[k] < 2;
+  out.contacts_between = between;
+  out.coordination = 2.0 * double(m) / double(n);
+  out.coordination_without_rattlers = n > out.rattlers ? 2.0 * double(between) / double(n - out.rattlers) : 0.0;
+}
+
+/// g(r)'s pair counts: pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
+void count_pairs(const Frame& frame, const NetworkAnalysis::Options& options, NetworkFrame& out) {
+  const Box& box = frame.box;
+  const std::size_t n = frame.size();
+  const double area = box.area();
+  // g(r): pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
+  const double reach = options.rdf_max;
+  if (!(reach < 0.5 * std::min(box.length(), box.height())))
+    throw InputError("frame at step " + std::to_string(frame.step) + ": g(r) up to " + show(reach) +
+                     " d needs a cell of more than " + show(2 * reach) + " d each way, and it is " +
+                     show(box.length()) + " x " + show(box.height()) + " (lower --rdf-max)");
+  const auto rdf_bins = static_cast<std::size_t>(std::ceil(reach / options.rdf_bin - 1e-9));
+  out.pair_counts.assign(rdf_bins, 0.0);
+  const CellPairs cells(box, frame.position, reach);
+  const std::vector<Vec2>& p = cells.positions();
+  const double reach2 = reach * reach, inverse_bin = 1.0 / options.rdf_bin;
+  cells.for_each(box, [&](std::uint32_t a, std::uint32_t b) {
+    int row;  // both in the primary cell: the minimum image by comparisons
+    const double r2 = norm2(box.minimum_image_in_cell(p[b] - p[a], row));
+    if (r2 >= reach2) return;
+    const auto bin = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
+    if (bin < rdf_bins) out.pair_counts[bin] += 1.0;
+  });
+  out.pair_norm = double(n) * double(n - 1) / area;
+}
+
+}  // namespace
+
 NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation) const {
   const Box& box = frame.box;
   const ContactList& c = frame.contacts;
@@ -187,37 +265,9 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
     out.angle_branch[b] += l;
     ++degree[c.i[e]];
     ++degree[c.j[e]];
-    if (m_limit.known()) {
-      const double limit = m_limit.friction * (m_limit.total ? std::max(fn, 0.0) : m_limit.stiffness * c.overlap[e]);
-      if (limit > 0) {
-        const double mobilised = std::abs(ft) / limit;
-        ++out.frictioned;
-        out.sliding += mobilised >= 1.0 - 1e-9;
-        const std::size_t mb = m_options.mobilisation_bins;
-        out.mobilisation_histogram[std::min(mb - 1, static_cast<std::size_t>(mobilised * double(mb)))] += 1.0;
-      } else {
-        ++out.unfrictioned;
-      }
-    }
+    if (m_limit.known()) count_mobilisation(m_limit, fn, ft, c.overlap[e], out);
   }
-  // P(f_n/⟨f_n⟩), over the range of this frame's bins (none when ⟨f_n⟩ ≤ 0: not normalisable).
-  if (out.mean_normal_force > 0) {
-    const double scale = 1.0 / (out.mean_normal_force * m_options.force_bin);
-    double low = INFINITY, high = -INFINITY;
-    for (double fn : c.normal_force) {
-      low = std::min(low, fn);
-      high = std::max(high, fn);
-    }
-    out.force_first = static_cast<std::int64_t>(std::floor(low * scale));
-    const auto last = static_cast<std::int64_t>(std::floor(high * scale));
-    if (last - out.force_first >= 10000000)
-      throw InputError("frame at step " + std::to_string(frame.step) + ": f_n/<f_n> spans " +
-                       show((high - low) / out.mean_normal_force) + ", more than 10^7 bins of --force-bin " +
-                       show(m_options.force_bin));
-    out.force_histogram.assign(static_cast<std::size_t>(last - out.force_first + 1), 0.0);
-    for (double fn : c.normal_force)
-      out.force_histogram[static_cast<std::size_t>(static_cast<std::int64_t>(std::floor(fn * scale)) - out.force_first)] += 1.0;
-  }
+  normal_force_histogram(frame, m_options.force_bin, out);
   out.contact = out.normal_compressive + out.normal_tensile + out.tangential_compressive + out.tangential_tensile;
   out.kinetic = scaled(out.kinetic, 1.0 / area);
   for (Tensor* t : {&out.contact, &out.normal_compressive, &out.normal_tensile, &out.tangential_compressive,
@@ -229,13 +279,7 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   out.branch_sum = chi_l;
   out.normal_force_sum = sum_fn;
   out.branch_length_sum = sum_l;
-  // Rattlers: fewer than two contacts.
-  std::size_t between = 0;
-  for (std::size_t e = 0; e < m; ++e) between += degree[c.i[e]] >= 2 && degree[c.j[e]] >= 2;
-  for (std::size_t k = 0; k < n; ++k) out.rattlers += degree[k] < 2;
-  out.contacts_between = between;
-  out.coordination = 2.0 * double(m) / double(n);
-  out.coordination_without_rattlers = n > out.rattlers ? 2.0 * double(between) / double(n - out.rattlers) : 0.0;
+  count_rattlers(frame, degree, out);
   // The frame's anisotropies, μ* and the relation's estimates: those of its own totals, one
   // definition for a frame and for the summary.
   const Totals own(out);
@@ -249,27 +293,7 @@ NetworkFrame NetworkAnalysis::measure(const Frame& frame, bool pair_correlation)
   out.mu_sff = own.mu_sff();
   out.mu_sff_aligned = own.mu_sff_aligned();
   out.q_over_p = own.q_over_p();
-  // g(r): pairs i < j closer than rdf_max, minimum image under the Lees–Edwards shift.
-  if (m_options.rdf_max > 0 && pair_correlation) {
-    const double reach = m_options.rdf_max;
-    if (!(reach < 0.5 * std::min(box.length(), box.height())))
-      throw InputError("frame at step " + std::to_string(frame.step) + ": g(r) up to " + show(reach) +
-                       " d needs a cell of more than " + show(2 * reach) + " d each way, and it is " +
-                       show(box.length()) + " x " + show(box.height()) + " (lower --rdf-max)");
-    const auto rdf_bins = static_cast<std::size_t>(std::ceil(reach / m_options.rdf_bin - 1e-9));
-    out.pair_counts.assign(rdf_bins, 0.0);
-    const CellPairs cells(box, frame.position, reach);
-    const std::vector<Vec2>& p = cells.positions();
-    const double reach2 = reach * reach, inverse_bin = 1.0 / m_options.rdf_bin;
-    cells.for_each(box, [&](std::uint32_t a, std::uint32_t b) {
-      int row;  // both in the primary cell: the minimum image by comparisons
-      const double r2 = norm2(box.minimum_image_in_cell(p[b] - p[a], row));
-      if (r2 >= reach2) return;
-      const auto bin = static_cast<std::size_t>(std::sqrt(r2) * inverse_bin);
-      if (bin < rdf_bins) out.pair_counts[bin] += 1.0;
-    });
-    out.pair_norm = double(n) * double(n - 1) / area;
-  }
+  if (m_options.rdf_max > 0 && pair_correlation) count_pairs(frame, m_options, out);
   return out;
 }
 
@@ -355,7 +379,11 @@ NetworkAnalysis::Summary NetworkAnalysis::summary() const {
   } else {
     s.sliding_fraction = s.unfrictioned_fraction = {NAN, NAN, 0};
   }
-  // Distributions over every frame's contacts.
+  distributions(s);
+  return s;
+}
+
+void NetworkAnalysis::distributions(Summary& s) const {
   std::map<std::int64_t, double> forces;
   double force_total = 0.0;
   std::vector<double> mobilisation(m_limit.known() ? m_options.mobilisation_bins : 0, 0.0);
@@ -414,7 +442,6 @@ NetworkAnalysis::Summary NetworkAnalysis::summary() const {
     s.rdf_r.push_back(0.5 * (r0 + r1));
     s.rdf_g.push_back(2.0 * pairs[b] / (norm_sum * pi * (r1 * r1 - r0 * r0)));
   }
-  return s;
 }
 
 }  // namespace gs::analyze

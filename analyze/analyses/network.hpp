@@ -162,6 +162,9 @@ class NetworkAnalysis {
   Summary summary() const;
 
  private:
+  /// The summary's distributions over every frame's contacts.
+  void distributions(Summary& s) const;
+
   double m_shear_rate;
   FrictionLimit m_limit;
   Options m_options;

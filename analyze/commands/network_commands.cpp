@@ -51,6 +51,141 @@ FrictionLimit friction_limit(const Parameters& p, const po::variables_map& vm, s
   return limit;
 }
 
+/// What the network command reports beside the analysis's summary.
+struct NetworkRun {
+  std::string source, frames_from, friction_law;
+  std::size_t frames_without_contacts = 0;
+  bool normal_only = false;
+};
+
+Json network_json(const NetworkRun& run, const NetworkAnalysis& analysis, const NetworkAnalysis::Summary& s,
+                  bool per_frame) {
+  Json parts;
+  for (std::size_t k = 0; k < s.part_names.size(); ++k)
+    parts.object(s.part_names[k], Json().object("share_of_p", estimate(s.share_p[k])).object("share_of_mu", estimate(s.share_mu[k])));
+  parts.object("kinetic", Json().object("share_of_p", estimate(s.kinetic_share_p)).object("share_of_mu", estimate(s.kinetic_share_mu)));
+  Json out;
+  out.text("source", run.source)
+      .integer("frames", static_cast<long long>(s.frames))
+      .number("from_strain", s.from_strain)
+      .number("to_strain", s.to_strain)
+      .text("frames_from", run.frames_from)
+      .integer("frames_without_contacts", static_cast<long long>(run.frames_without_contacts))
+      .text("friction_law", run.friction_law)
+      .text("tangential_force", run.normal_only ? "absent" : "present")
+      .object("sigma_yy", estimate(s.pressure))
+      .object("mu", estimate(s.mu))
+      .object("stress_parts", parts)
+      .object("anisotropy", Json()
+                                .object("a_c", anisotropy(s.a_c, s.theta_c))
+                                .object("a_n", anisotropy(s.a_n, s.theta_n))
+                                .object("a_t", anisotropy(s.a_t, s.theta_t))
+                                .object("a_l", anisotropy(s.a_l, s.theta_l)))
+      .object("stress_force_fabric", Json()
+                                         .object("mu_sff", estimate(s.mu_sff))
+                                         .object("error", estimate(s.sff_error))
+                                         .object("mu_sff_aligned", estimate(s.mu_sff_aligned))
+                                         .object("aligned_error", estimate(s.sff_aligned_error))
+                                         .object("contact_q_over_p", estimate(s.q_over_p)))
+      .object("contacts", Json()
+                              .object("tensile_fraction", estimate(s.tensile_fraction))
+                              .object("strong_fraction", estimate(s.strong_fraction))
+                              .object("sliding_fraction", estimate(s.sliding_fraction))
+                              .object("unfrictioned_fraction", estimate(s.unfrictioned_fraction))
+                              .object("rattler_fraction", estimate(s.rattler_fraction))
+                              .object("coordination", estimate(s.coordination))
+                              .object("coordination_without_rattlers", estimate(s.coordination_without_rattlers)))
+      .object("normal_force_distribution", Json().number("bin", analysis.options().force_bin).array("x", s.force_x).array("density", s.force_density))
+      .object("mobilisation_distribution", Json().array("x", s.mobilisation_x).array("density", s.mobilisation_density))
+      .object("angular", Json()
+                             .array("theta_deg", s.angle_deg)
+                             .array("density", s.angle_density)
+                             .array("normal_force", s.angle_normal)
+                             .array("tangential_force", s.angle_tangential)
+                             .array("branch", s.angle_branch))
+      .object("pair_correlation", Json().array("r", s.rdf_r).array("g", s.rdf_g));
+  if (per_frame) {
+    auto column = [&](auto value) {
+      std::vector<double> v;
+      for (const NetworkFrame& f : analysis.per_frame()) v.push_back(value(f));
+      return v;
+    };
+    out.object("per_frame", Json()
+                                .array("strain", column([](const NetworkFrame& f) { return f.strain; }))
+                                .array("mu", column([](const NetworkFrame& f) { return f.mu; }))
+                                .array("mu_sff", column([](const NetworkFrame& f) { return f.mu_sff; }))
+                                .array("a_c", column([](const NetworkFrame& f) { return f.fabric.magnitude(); }))
+                                .array("a_n", column([](const NetworkFrame& f) { return f.normal.magnitude(); }))
+                                .array("a_t", column([](const NetworkFrame& f) { return f.tangential.magnitude(); }))
+                                .array("a_l", column([](const NetworkFrame& f) { return f.branch.magnitude(); })));
+  }
+  return out;
+}
+
+void print_network(const NetworkRun& run, const NetworkAnalysis::Summary& s) {
+  auto pm = [](const Estimate& e) {
+    std::ostringstream t;
+    t << std::setprecision(4) << e.mean << " ± " << std::setprecision(2) << e.error;
+    return t.str();
+  };
+  std::cout << "# " << run.source << ": " << s.frames << " frames, strain " << s.from_strain << " .. "
+            << s.to_strain << " (" << run.frames_from << "); friction law " << run.friction_law << "\n"
+            << "sigma_yy " << pm(s.pressure) << ", mu* " << pm(s.mu) << "\n"
+            << "# part: share of P, share of mu*\n"
+            << "kinetic " << pm(s.kinetic_share_p) << ", " << pm(s.kinetic_share_mu) << "\n";
+  for (std::size_t k = 0; k < s.part_names.size(); ++k)
+    std::cout << s.part_names[k] << " " << pm(s.share_p[k]) << ", " << pm(s.share_mu[k]) << "\n";
+  std::cout << std::setprecision(4) << "a_c " << pm(s.a_c) << " at " << s.theta_c << " deg\n"
+            << "a_n " << pm(s.a_n) << " at " << s.theta_n << " deg\n"
+            << "a_t " << pm(s.a_t) << " at " << s.theta_t << " deg\n"
+            << "a_l " << pm(s.a_l) << " at " << s.theta_l << " deg\n"
+            << "mu*_sff " << pm(s.mu_sff) << " (error " << pm(s.sff_error) << "); aligned (a_c+a_n+a_t+a_l)/2 "
+            << pm(s.mu_sff_aligned) << " (error " << pm(s.sff_aligned_error) << ")\n"
+            << "tensile contacts " << pm(s.tensile_fraction) << ", sliding " << pm(s.sliding_fraction)
+            << ", unfrictioned " << pm(s.unfrictioned_fraction) << "\n"
+            << "rattlers " << pm(s.rattler_fraction) << ", z " << pm(s.coordination) << ", z without rattlers "
+            << pm(s.coordination_without_rattlers) << "\n";
+}
+
+/// Adds the frames of `reader` from strain `start` on to the analysis, `workers` at once, with
+/// g(r) from every rdf_every-th of them; returns the frames without contacts, left out.
+std::size_t add_frames(TrajectoryReader& reader, NetworkAnalysis& analysis, double start, unsigned workers) {
+  // Which frames get g(r): every rdf_every-th wanted one, chosen in the trajectory's order
+  // (wanted runs in order), looked up by step where the frame is computed.
+  std::mutex rdf_lock;
+  std::set<std::int64_t> rdf_steps;
+  std::size_t wanted = 0, without_contacts = 0;
+  const std::size_t rdf_every = analysis.options().rdf_every;
+  FrameProgress progress(reader);
+  map_frames<NetworkFrame>(
+      reader, workers,
+      [&](Frame& frame, unsigned) {
+        bool pair_correlation;
+        {
+          const std::lock_guard<std::mutex> hold(rdf_lock);
+          pair_correlation = rdf_steps.count(frame.step) > 0;
+        }
+        if (frame.contacts.size() == 0) return NetworkFrame{};  // counted apart, not analysed
+        try {
+          return analysis.measure(frame, pair_correlation);
+        } catch (const InputError& e) {
+          throw InputError(reader.source() + ": " + e.what());
+        }
+      },
+      [&](Record& record, std::optional<NetworkFrame>& found) {
+        progress.tick(record);
+        if (found && found->contacts == 0) ++without_contacts;
+        else if (found) analysis.add(std::move(*found));
+      },
+      [&](const Frame& frame) {
+        if (!(frame.strain >= start)) return false;
+        const std::lock_guard<std::mutex> hold(rdf_lock);
+        if (wanted++ % rdf_every == 0) rdf_steps.insert(frame.step);
+        return true;
+      });
+  return without_contacts;
+}
+
 }  // namespace
 
 int network(int argc, char** argv) {
@@ -105,39 +240,7 @@ int network(int argc, char** argv) {
               << "only: the tangential parts and a_t read 0, the mobilisation is not measured\n";
   }
   NetworkAnalysis analysis(rate, limit, o);
-  const unsigned workers = worker_count(threads);
-  // Which frames get g(r): every rdf_every-th wanted one, chosen in the trajectory's order
-  // (wanted runs in order), looked up by step where the frame is computed.
-  std::mutex rdf_lock;
-  std::set<std::int64_t> rdf_steps;
-  std::size_t wanted = 0, without_contacts = 0;
-  FrameProgress progress(*reader);
-  map_frames<NetworkFrame>(
-      *reader, workers,
-      [&](Frame& frame, unsigned) {
-        bool pair_correlation;
-        {
-          const std::lock_guard<std::mutex> hold(rdf_lock);
-          pair_correlation = rdf_steps.count(frame.step) > 0;
-        }
-        if (frame.contacts.size() == 0) return NetworkFrame{};  // counted apart, not analysed
-        try {
-          return analysis.measure(frame, pair_correlation);
-        } catch (const InputError& e) {
-          throw InputError(reader->source() + ": " + e.what());
-        }
-      },
-      [&](Record& record, std::optional<NetworkFrame>& found) {
-        progress.tick(record);
-        if (found && found->contacts == 0) ++without_contacts;
-        else if (found) analysis.add(std::move(*found));
-      },
-      [&](const Frame& frame) {
-        if (!(frame.strain >= start.strain)) return false;
-        const std::lock_guard<std::mutex> hold(rdf_lock);
-        if (wanted++ % o.rdf_every == 0) rdf_steps.insert(frame.step);
-        return true;
-      });
+  const std::size_t without_contacts = add_frames(*reader, analysis, start.strain, worker_count(threads));
   report_tail(*reader);
   if (analysis.frames() == 0)
     throw InputError(reader->source() + ": no frame with contacts at strain >= " + show(start.strain) + " (" +
@@ -149,91 +252,11 @@ int network(int argc, char** argv) {
     std::cerr << "gs-analyze: note: " << reader->source() << ": friction law " << limit_basis
               << "; the mobilisation is not measured\n";
   const NetworkAnalysis::Summary s = analysis.summary();
-  if (vm.count("json")) {
-    Json parts;
-    for (std::size_t k = 0; k < s.part_names.size(); ++k)
-      parts.object(s.part_names[k], Json().object("share_of_p", estimate(s.share_p[k])).object("share_of_mu", estimate(s.share_mu[k])));
-    parts.object("kinetic", Json().object("share_of_p", estimate(s.kinetic_share_p)).object("share_of_mu", estimate(s.kinetic_share_mu)));
-    Json out;
-    out.text("source", reader->source())
-        .integer("frames", static_cast<long long>(s.frames))
-        .number("from_strain", s.from_strain)
-        .number("to_strain", s.to_strain)
-        .text("frames_from", start.basis)
-        .integer("frames_without_contacts", static_cast<long long>(without_contacts))
-        .text("friction_law", limit_basis)
-        .text("tangential_force", normal_only ? "absent" : "present")
-        .object("sigma_yy", estimate(s.pressure))
-        .object("mu", estimate(s.mu))
-        .object("stress_parts", parts)
-        .object("anisotropy", Json()
-                                  .object("a_c", anisotropy(s.a_c, s.theta_c))
-                                  .object("a_n", anisotropy(s.a_n, s.theta_n))
-                                  .object("a_t", anisotropy(s.a_t, s.theta_t))
-                                  .object("a_l", anisotropy(s.a_l, s.theta_l)))
-        .object("stress_force_fabric", Json()
-                                           .object("mu_sff", estimate(s.mu_sff))
-                                           .object("error", estimate(s.sff_error))
-                                           .object("mu_sff_aligned", estimate(s.mu_sff_aligned))
-                                           .object("aligned_error", estimate(s.sff_aligned_error))
-                                           .object("contact_q_over_p", estimate(s.q_over_p)))
-        .object("contacts", Json()
-                                .object("tensile_fraction", estimate(s.tensile_fraction))
-                                .object("strong_fraction", estimate(s.strong_fraction))
-                                .object("sliding_fraction", estimate(s.sliding_fraction))
-                                .object("unfrictioned_fraction", estimate(s.unfrictioned_fraction))
-                                .object("rattler_fraction", estimate(s.rattler_fraction))
-                                .object("coordination", estimate(s.coordination))
-                                .object("coordination_without_rattlers", estimate(s.coordination_without_rattlers)))
-        .object("normal_force_distribution", Json().number("bin", o.force_bin).array("x", s.force_x).array("density", s.force_density))
-        .object("mobilisation_distribution", Json().array("x", s.mobilisation_x).array("density", s.mobilisation_density))
-        .object("angular", Json()
-                               .array("theta_deg", s.angle_deg)
-                               .array("density", s.angle_density)
-                               .array("normal_force", s.angle_normal)
-                               .array("tangential_force", s.angle_tangential)
-                               .array("branch", s.angle_branch))
-        .object("pair_correlation", Json().array("r", s.rdf_r).array("g", s.rdf_g));
-    if (vm.count("per-frame")) {
-      auto column = [&](auto value) {
-        std::vector<double> v;
-        for (const NetworkFrame& f : analysis.per_frame()) v.push_back(value(f));
-        return v;
-      };
-      out.object("per_frame", Json()
-                                  .array("strain", column([](const NetworkFrame& f) { return f.strain; }))
-                                  .array("mu", column([](const NetworkFrame& f) { return f.mu; }))
-                                  .array("mu_sff", column([](const NetworkFrame& f) { return f.mu_sff; }))
-                                  .array("a_c", column([](const NetworkFrame& f) { return f.fabric.magnitude(); }))
-                                  .array("a_n", column([](const NetworkFrame& f) { return f.normal.magnitude(); }))
-                                  .array("a_t", column([](const NetworkFrame& f) { return f.tangential.magnitude(); }))
-                                  .array("a_l", column([](const NetworkFrame& f) { return f.branch.magnitude(); })));
-    }
-    std::cout << out.str() << "\n";
-    return exit_ok;
-  }
-  auto pm = [](const Estimate& e) {
-    std::ostringstream t;
-    t << std::setprecision(4) << e.mean << " ± " << std::setprecision(2) << e.error;
-    return t.str();
-  };
-  std::cout << "# " << reader->source() << ": " << s.frames << " frames, strain " << s.from_strain << " .. "
-            << s.to_strain << " (" << start.basis << "); friction law " << limit_basis << "\n"
-            << "sigma_yy " << pm(s.pressure) << ", mu* " << pm(s.mu) << "\n"
-            << "# part: share of P, share of mu*\n"
-            << "kinetic " << pm(s.kinetic_share_p) << ", " << pm(s.kinetic_share_mu) << "\n";
-  for (std::size_t k = 0; k < s.part_names.size(); ++k)
-    std::cout << s.part_names[k] << " " << pm(s.share_p[k]) << ", " << pm(s.share_mu[k]) << "\n";
-  std::cout << std::setprecision(4) << "a_c " << pm(s.a_c) << " at " << s.theta_c << " deg\n"
-            << "a_n " << pm(s.a_n) << " at " << s.theta_n << " deg\n"
-            << "a_t " << pm(s.a_t) << " at " << s.theta_t << " deg\n"
-            << "a_l " << pm(s.a_l) << " at " << s.theta_l << " deg\n"
-            << "mu*_sff " << pm(s.mu_sff) << " (error " << pm(s.sff_error) << "); aligned (a_c+a_n+a_t+a_l)/2 "
-            << pm(s.mu_sff_aligned) << " (error " << pm(s.sff_aligned_error) << ")\n"
-            << "tensile contacts " << pm(s.tensile_fraction) << ", sliding " << pm(s.sliding_fraction)
-            << ", unfrictioned " << pm(s.unfrictioned_fraction) << "\n"
-            << "rattlers " << pm(s.rattler_fraction) << ", z " << pm(s.coordination) << ", z without rattlers "
-            << pm(s.coordination_without_rattlers) << "\n";
+  const NetworkRun run{reader->source(), start.basis, limit_basis, without_contacts, normal_only};
+  if (vm.count("json"))
+    std::cout << network_json(run, analysis, s, vm.count("per-frame") > 0).str() << "\n";
+  else
+    print_network(run, s);
   return exit_ok;
 }
 

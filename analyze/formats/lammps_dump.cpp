@@ -136,64 +136,13 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
       if (v.size() != 1 || !number(v[0], count) || count < 0)
         fail(count_item + " is not a non-negative integer: '" + text + "'");
     } else if (starts_with(text, "ITEM: BOX BOUNDS")) {
-      const auto words = split(std::string_view(text).substr(16));
-      out.triclinic = !words.empty() && words[0] == "xy";
-      const std::size_t flags = out.triclinic ? 3 : 0;
-      if (!words.empty() && (words[0] == "abc" || words[0] == "origin"))
-        fail("a general triclinic box (ITEM: BOX BOUNDS abc origin) is not a Lees-Edwards cell; "
-             "dump with a restricted triclinic box");
-      if (words.size() != flags + 3 || (out.triclinic && (words[1] != "xz" || words[2] != "yz")))
-        fail("unreadable ITEM: BOX BOUNDS '" + text + "'");
-      for (int axis = 0; axis < 2; ++axis)
-        if (words[flags + axis] != "pp")
-          fail(std::string("the box is not periodic in ") + "xy"[axis] + " (boundary '" +
-               std::string(words[flags + axis]) + "'): not a bi-periodic shear cell");
-      double bound[3][3] = {};
-      for (int axis = 0; axis < 3; ++axis) {
-        const auto v = value_line("BOX BOUNDS");
-        const std::size_t want = out.triclinic ? 3 : 2;
-        if (v.size() != want) fail("a box bound line has " + std::to_string(v.size()) + " numbers, not " +
-                                   std::to_string(want) + ": '" + text + "'");
-        for (std::size_t c = 0; c < want; ++c)
-          if (!number(v[c], bound[axis][c]) || !std::isfinite(bound[axis][c]))
-            fail("box bound '" + std::string(v[c]) + "' is not a finite number");
-      }
-      out.xy = out.triclinic ? bound[0][2] : 0.0;
-      if (out.triclinic && (bound[1][2] != 0.0 || bound[2][2] != 0.0))
-        fail("the box has an xz or yz tilt: not a 2D cell sheared along x");
-      out.xlo = bound[0][0] - std::min(0.0, out.xy);
-      out.xhi = bound[0][1] - std::max(0.0, out.xy);
-      out.ylo = bound[1][0];
-      out.yhi = bound[1][1];
-      if (!(out.xhi > out.xlo) || !(out.yhi > out.ylo))
-        fail("the box is empty: x in [" + show(out.xlo) + ", " + show(out.xhi) + "), y in [" + show(out.ylo) +
-             ", " + show(out.yhi) + ")");
+      read_box(text, out);
       have_box = true;
     } else if (starts_with(text, rows_item + " ") || text == rows_item) {
       if (!have_step) fail(rows_item + " before ITEM: TIMESTEP");
       if (count < 0) fail(rows_item + " before " + count_item);
       if (!have_box) fail(rows_item + " before ITEM: BOX BOUNDS");
-      for (const auto name : split(std::string_view(text).substr(rows_item.size())))
-        out.columns.emplace_back(name);
-      if (out.columns.empty()) fail(rows_item + " names no columns");
-      const std::size_t width = out.columns.size();
-      out.rows = static_cast<std::size_t>(count);
-      out.values.resize(out.rows * width);
-      for (std::size_t r = 0; r < out.rows; ++r) {
-        if (!line(text))
-          fail("the file ends after " + std::to_string(r) + " of " + std::to_string(count) + " rows");
-        // Parsed in place, token by token: a row is the hot path of a large dump.
-        std::string_view rest(text);
-        for (std::size_t c = 0; c < width; ++c) {
-          const std::string_view token = next_token(rest);
-          if (token.empty() || (c + 1 == width && !next_token(rest).empty()))
-            fail("row " + std::to_string(r) + " has " + std::to_string(split(text).size()) + " values for " +
-                 std::to_string(width) + " columns");
-          if (!number(token, out.values[r * width + c]))
-            fail("row " + std::to_string(r) + ", column " + out.columns[c] + ": '" + std::string(token) +
-                 "' is not a number");
-        }
-      }
+      read_rows(text, static_cast<std::size_t>(count), out);
       ++m_count;
       return true;
     } else if (starts_with(text, "ITEM: ATOMS") || starts_with(text, "ITEM: ENTRIES") ||
@@ -206,6 +155,72 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
       fail("unknown item '" + text.substr(0, 60) + "'");
     }
     if (!line(text)) fail("the file ends before " + rows_item);
+  }
+}
+
+std::vector<std::string_view> LammpsDumpReader::value_line(const char* item, std::string& text) {
+  if (!line(text)) fail(std::string("the file ends after ITEM: ") + item);
+  return split(text);
+}
+
+void LammpsDumpReader::read_box(const std::string& header, DumpSnapshot& out) {
+  std::string text = header;
+  const auto words = split(std::string_view(text).substr(16));
+  out.triclinic = !words.empty() && words[0] == "xy";
+  const std::size_t flags = out.triclinic ? 3 : 0;
+  if (!words.empty() && (words[0] == "abc" || words[0] == "origin"))
+    fail("a general triclinic box (ITEM: BOX BOUNDS abc origin) is not a Lees-Edwards cell; "
+         "dump with a restricted triclinic box");
+  if (words.size() != flags + 3 || (out.triclinic && (words[1] != "xz" || words[2] != "yz")))
+    fail("unreadable ITEM: BOX BOUNDS '" + text + "'");
+  for (int axis = 0; axis < 2; ++axis)
+    if (words[flags + axis] != "pp")
+      fail(std::string("the box is not periodic in ") + "xy"[axis] + " (boundary '" +
+           std::string(words[flags + axis]) + "'): not a bi-periodic shear cell");
+  double bound[3][3] = {};
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto v = value_line("BOX BOUNDS", text);
+    const std::size_t want = out.triclinic ? 3 : 2;
+    if (v.size() != want) fail("a box bound line has " + std::to_string(v.size()) + " numbers, not " +
+                               std::to_string(want) + ": '" + text + "'");
+    for (std::size_t c = 0; c < want; ++c)
+      if (!number(v[c], bound[axis][c]) || !std::isfinite(bound[axis][c]))
+        fail("box bound '" + std::string(v[c]) + "' is not a finite number");
+  }
+  out.xy = out.triclinic ? bound[0][2] : 0.0;
+  if (out.triclinic && (bound[1][2] != 0.0 || bound[2][2] != 0.0))
+    fail("the box has an xz or yz tilt: not a 2D cell sheared along x");
+  out.xlo = bound[0][0] - std::min(0.0, out.xy);
+  out.xhi = bound[0][1] - std::max(0.0, out.xy);
+  out.ylo = bound[1][0];
+  out.yhi = bound[1][1];
+  if (!(out.xhi > out.xlo) || !(out.yhi > out.ylo))
+    fail("the box is empty: x in [" + show(out.xlo) + ", " + show(out.xhi) + "), y in [" + show(out.ylo) +
+         ", " + show(out.yhi) + ")");
+}
+
+void LammpsDumpReader::read_rows(const std::string& header, std::size_t rows, DumpSnapshot& out) {
+  std::string text = header;
+  for (const auto name : split(std::string_view(text).substr(6 + m_rows.size())))
+    out.columns.emplace_back(name);
+  if (out.columns.empty()) fail("ITEM: " + m_rows + " names no columns");
+  const std::size_t width = out.columns.size();
+  out.rows = rows;
+  out.values.resize(out.rows * width);
+  for (std::size_t r = 0; r < out.rows; ++r) {
+    if (!line(text))
+      fail("the file ends after " + std::to_string(r) + " of " + std::to_string(rows) + " rows");
+    // Parsed in place, token by token: a row is the hot path of a large dump.
+    std::string_view rest(text);
+    for (std::size_t c = 0; c < width; ++c) {
+      const std::string_view token = next_token(rest);
+      if (token.empty() || (c + 1 == width && !next_token(rest).empty()))
+        fail("row " + std::to_string(r) + " has " + std::to_string(split(text).size()) + " values for " +
+             std::to_string(width) + " columns");
+      if (!number(token, out.values[r * width + c]))
+        fail("row " + std::to_string(r) + ", column " + out.columns[c] + ": '" + std::string(token) +
+             "' is not a number");
+    }
   }
 }
 

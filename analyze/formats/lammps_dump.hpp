@@ -54,6 +54,12 @@ class LammpsDumpReader {
 
  private:
   bool line(std::string& out);
+  /// The line after an ITEM: header, split (into `text`, which the words view).
+  std::vector<std::string_view> value_line(const char* item, std::string& text);
+  /// The three bound lines after an ITEM: BOX BOUNDS header, LAMMPS's bounding box undone.
+  void read_box(const std::string& header, DumpSnapshot& out);
+  /// The column names of an ITEM: ATOMS/ENTRIES header and its `rows` rows.
+  void read_rows(const std::string& header, std::size_t rows, DumpSnapshot& out);
   [[noreturn]] void fail(const std::string& what) const;
   struct Close {
     void operator()(gzFile f) const { gzclose(f); }
