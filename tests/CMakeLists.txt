@@ -109,3 +109,7 @@ set_tests_properties(validate.two_engines PROPERTIES LABELS validate TIMEOUT 180
 # The campaign through a real single-node Slurm, one job cancelled (skipped without slurm-wlm).
 add_test(NAME validate.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(validate.slurm PROPERTIES LABELS validate TIMEOUT 900 SKIP_RETURN_CODE 77)
+
+# analyze/'s rooms and the length of its functions (README, "Layout").
+add_test(NAME layout.rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.rooms PROPERTIES LABELS unit TIMEOUT 60)

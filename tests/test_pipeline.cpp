@@ -1,4 +1,4 @@
-// map_frames (analyze/frame_pipeline.hpp): results in the trajectory's order whatever the
+// map_frames (analyze/commands/frame_pipeline.hpp): results in the trajectory's order whatever the
 // threads, the first frame alone, failures reported as one thread reports them.
 #include <gtest/gtest.h>
 

@@ -15,7 +15,7 @@ ENGINES = ("gs-sim", "lammps")
 
 def block_error(series):
     """Standard error of the mean of a correlated series by blocking, as gs-analyze computes it
-    for its own series (analyze/statistics.hpp, Flyvbjerg & Petersen 1989): halve the series
+    for its own series (analyze/analyses/statistics.hpp, Flyvbjerg & Petersen 1989): halve the series
     into pair means while at least 8 remain, keep the largest error estimate. Here for LAMMPS's
     thermo rows, which are in its log, not in a trajectory."""
     x = np.asarray(series, float)
