@@ -50,6 +50,8 @@ add_library(gs_lib STATIC
   lib/archive_reader.cpp
   lib/trajectory.cpp
   lib/cli.cpp
+  lib/run_parameters.cpp
+  lib/run.cpp
 )
 target_include_directories(gs_lib PUBLIC lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(gs_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -3,7 +3,6 @@
 # and write other programs' files; the commands parse, call and print.
 add_library(gs_analyses STATIC
   analyze/analyses/statistics.cpp
-  analyze/analyses/run_parameters.cpp
   analyze/analyses/frame_observables.cpp
   analyze/analyses/tessellation.cpp
   analyze/analyses/tessellation_exact.cpp

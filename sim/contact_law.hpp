@@ -11,7 +11,7 @@
 
 #include "grains.hpp"
 #include "neighbour_list.hpp"
-#include "parameters.hpp"
+#include "run_parameters.hpp"
 
 namespace gs::sim {
 

@@ -29,12 +29,12 @@ namespace {
 /// through the table, so the help shows defaults as /parameters stores them.
 po::options_description parameter_options(std::map<std::string, std::string>& given) {
   po::options_description o("run parameters (also accepted in --config files, same keys)");
-  const sim::RunParameters defaults;
-  for (const sim::ParameterRow& row : sim::run_parameter_table()) {
-    std::string name = sim::flag_of(row.key);
+  const RunParameters defaults;
+  for (const ParameterRow& row : run_parameter_table()) {
+    std::string name = flag_of(row.key);
     if (row.short_flag) name += std::string(",") + row.short_flag;
     const std::string key(row.key);
-    auto* value = po::value<std::string>()->default_value(sim::text_of(row, defaults))->notifier(
+    auto* value = po::value<std::string>()->default_value(text_of(row, defaults))->notifier(
         [&given, key](const std::string& text) { given[key] = text; });
     o.add_options()(name.c_str(), value, std::string(row.help).c_str());
   }
@@ -129,8 +129,8 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
     }
   }
   po::notify(vm);
-  for (const sim::ParameterRow& row : sim::run_parameter_table())
-    sim::set_from_text(row, r.parameters, given.at(std::string(row.key)));
+  for (const ParameterRow& row : run_parameter_table())
+    set_from_text(row, r.parameters, given.at(std::string(row.key)));
   // The bar is for a person watching: drawn when stderr is a terminal and -q is absent.
   r.progress = !vm.count("quiet") && isatty(STDERR_FILENO) == 1;
   r.resume = vm.count("resume") > 0;
@@ -139,8 +139,8 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   if (r.resume && r.force) throw UsageError("--resume and --force exclude each other");
   // What the command line set explicitly: a resumed run checks it against the parameters it
   // began with, a run from --init against the frame it starts from.
-  for (const sim::ParameterRow& row : sim::run_parameter_table())
-    if (!vm[sim::flag_of(row.key)].defaulted()) r.given[std::string(row.key)] = given.at(std::string(row.key));
+  for (const ParameterRow& row : run_parameter_table())
+    if (!vm[flag_of(row.key)].defaulted()) r.given[std::string(row.key)] = given.at(std::string(row.key));
   if (!r.resume) r.parameters.validate();
   if (threads < 0) throw UsageError("--threads must be >= 0; got " + std::to_string(threads));
   return r;
@@ -158,7 +158,7 @@ int run(int argc, char** argv) {
     sim::run(*request);
   } catch (const ParameterError& e) {
     // The engine speaks of the physics; here it becomes the flag that sets it.
-    throw UsageError("--" + sim::flag_of(e.key()) + ": " + e.what());
+    throw UsageError("--" + flag_of(e.key()) + ": " + e.what());
   }
   return exit_ok;
 }

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "frame.hpp"
-#include "parameters.hpp"
+#include "run_parameters.hpp"
 
 namespace gs::sim {
 

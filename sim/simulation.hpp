@@ -19,7 +19,7 @@
 #include "frame.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
-#include "parameters.hpp"
+#include "run_parameters.hpp"
 
 namespace gs::sim {
 

@@ -6,7 +6,6 @@ add_library(gs_engine STATIC
   sim/grains.cpp
   sim/integration.cpp
   sim/neighbour_list.cpp
-  sim/parameters.cpp
   sim/run_driver.cpp
   sim/simulation.cpp
 )

@@ -55,7 +55,7 @@ bool list_carries_every_force(const Frame& f, const std::vector<Vec2>& forces) {
 // stress from f ⊗ r_ij and m δv ⊗ δv, ν, z and E_k, in a cohesive sheared packing (attractive
 // and repulsive contacts, pairs across the Lees–Edwards boundary).
 TEST(FrameObservables, AreTheEnginesForTheSameStep) {
-  sim::SimParameters p;
+  SimParameters p;
   p.grains = 300;
   p.cohesion_number = 1.0;
   sim::Simulation s(p);

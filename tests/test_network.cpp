@@ -70,7 +70,7 @@ Frame fourier_network(std::size_t m, double a_n, double theta_n, double a_t, dou
 // stores for the same step (where the list carries every force: tests/test_import.cpp), in a
 // cohesive sheared packing with attractive and repulsive contacts and pairs across the boundary.
 TEST(Network, StressPartsAddUpToTheEnginesStress) {
-  sim::SimParameters p;
+  SimParameters p;
   p.grains = 300;
   p.cohesion_number = 2.0;
   sim::Simulation s(p);

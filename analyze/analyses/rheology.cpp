@@ -7,6 +7,13 @@
 
 namespace gs::analyze {
 
+void Rheology::take_flow(const FlowProfile& flow) {
+  flow_state = flow.state();
+  flow_verdict = flow.verdict();
+  localisation = flow.localisation();
+  loosest_ratio = flow.loosest_ratio();
+}
+
 Rheology steady_rheology(const std::vector<Observables>& o, double inertial_number, double cohesion_number) {
   Rheology r;
   if (o.size() < 16)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "frame.hpp"
+#include "profile.hpp"
 #include "statistics.hpp"
 
 namespace gs::analyze {
@@ -30,6 +31,8 @@ struct Rheology {
   std::string flow_verdict;
   double localisation = NAN, loosest_ratio = NAN;
 
+  /// The flow state and its figures from the profile of the steady frames (finished).
+  void take_flow(const FlowProfile& flow);
   /// Steady, and homogeneous (or of unknown profile): a point of the laws.
   bool law_point() const { return steady && (flow_state == "homogeneous" || flow_state == "unknown"); }
 };

@@ -15,7 +15,7 @@
 #include "network.hpp"
 #include "options.hpp"
 #include "rheology.hpp"
-#include "run_parameters.hpp"
+#include "run.hpp"
 #include "run_input.hpp"
 
 namespace gs::analyze {
@@ -31,11 +31,11 @@ Json anisotropy(const Estimate& a, double direction) {
 /// The friction limit of a run: the options where given, else its /parameters.
 FrictionLimit friction_limit(const Parameters& p, const po::variables_map& vm, std::string& basis) {
   FrictionLimit limit;
-  limit.friction = vm.count("friction") ? vm["friction"].as<double>() : numeric_parameter(p, "friction", NAN);
-  limit.stiffness = vm.count("stiffness") ? vm["stiffness"].as<double>() : numeric_parameter(p, "stiffness", NAN);
+  limit.friction = vm.count("friction") ? vm["friction"].as<double>() : numeric_parameter(p, key_of(&SimParameters::friction), NAN);
+  limit.stiffness = vm.count("stiffness") ? vm["stiffness"].as<double>() : numeric_parameter(p, key_of(&SimParameters::stiffness), NAN);
   std::string law = vm.count("coulomb-limit") ? vm["coulomb-limit"].as<std::string>() : "";
   if (law.empty()) {
-    const auto it = p.find("coulomb_limit");
+    const auto it = p.find(std::string(key_of(&SimParameters::coulomb_limit)));
     law = it != p.end() ? it->second : "elastic";
   }
   if (law != "elastic" && law != "total")

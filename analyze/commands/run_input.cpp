@@ -1,12 +1,14 @@
 #include "run_input.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "archive.hpp"
 #include "error.hpp"
 #include "options.hpp"
 #include "profile.hpp"
-#include "run_parameters.hpp"
+#include "run.hpp"
+#include "run.hpp"
 #include "trajectory.hpp"
 
 namespace gs::analyze {
@@ -26,51 +28,43 @@ AnalysisStart analysis_start(const std::string& input, bool given, double strain
 }
 
 Rheology measure_rheology(const std::string& path, bool profile) {
-  auto reader = open_reader(path);
-  if (tangential_forces_absent(reader->parameters()))
-    throw InputError(reader->source() + ": imported with the normal contact force only "
+  Run run(path);
+  if (run.tangential_force_absent())
+    throw InputError(run.source() + ": imported with the normal contact force only "
                      "(import_tangential_force = absent): sigma_xy and mu* need the tangential force too; "
                      "dump the pair forces' components (compute pair/local fx fy, --contact-columns)");
-  std::vector<Observables> o;
-  if (const auto* archive = dynamic_cast<const ArchiveReader*>(reader.get())) {
-    o = archive->observables();  // an archive keeps them apart: no frame needs decoding
-  } else {
-    while (auto r = reader->next())
-      if (auto* s = std::get_if<Observables>(&*r)) o.push_back(*s);
-    report_tail(*reader);
-  }
-  Rheology r;
-  for (const char* key : {"inertial_number", "cohesion_number"})
-    if (!std::isfinite(numeric_parameter(reader->parameters(), key, NAN)))
-      throw InputError(reader->source() + ": its parameters give no " + key +
+  // An archive keeps its observables apart: no frame needs decoding. A stream is read through.
+  const std::vector<Observables> o = run.all_observables();
+  if (!run.is_archive()) report_tail(run.reader());
+  for (const auto field : {&SimParameters::inertial_number, &SimParameters::cohesion_number})
+    if (!std::isfinite(run.number(field)))
+      throw InputError(run.source() + ": its parameters give no " + std::string(key_of(field)) +
                        " (a number): the run cannot be placed on the laws");
+  Rheology r;
   try {
-    r = steady_rheology(o, numeric_parameter(reader->parameters(), "inertial_number", NAN),
-                        numeric_parameter(reader->parameters(), "cohesion_number", NAN));
+    r = steady_rheology(o, run.inertial_number(), run.cohesion_number());
   } catch (const InputError& e) {
-    throw InputError(reader->source() + ": " + e.what());
+    throw InputError(run.source() + ": " + e.what());
   }
-  r.source = reader->source();
+  r.source = run.source();
   // A run that ended early (a divergence, a damaged source) is no point of the laws, whatever
   // its frames before the end show.
-  if (!reader->problem().empty()) {
+  if (!run.problem().empty()) {
     r.steady = false;
-    r.verdict = "ended early (" + reader->problem() + "); " + r.verdict + " over the samples before";
+    r.verdict = "ended early (" + run.problem() + "); " + r.verdict + " over the samples before";
   }
-  const double rate = shear_rate_of(reader->parameters());
+  const double rate = run.shear_rate();
   if (profile && path == "-") {
     r.flow_verdict = "unknown: a stream on stdin cannot be read again for the profile";
   } else if (profile && std::isfinite(rate)) {
     FlowProfile flow(rate, FlowProfile::Options{});
-    auto frames = open_reader(path);
-    while (auto record = frames->next())
-      if (const auto* f = std::get_if<Frame>(&*record); f && f->strain >= r.steady_strain) flow.add(*f);
+    // An archive gives its frames from the same opening; a stream file is opened again.
+    std::optional<Run> again;
+    Run& frames = run.is_archive() ? run : again.emplace(path);
+    while (auto f = frames.next_frame(r.steady_strain)) flow.add(*f);
     if (flow.frames() >= 2) {
       flow.finish();
-      r.flow_state = flow.state();
-      r.flow_verdict = flow.verdict();
-      r.localisation = flow.localisation();
-      r.loosest_ratio = flow.loosest_ratio();
+      r.take_flow(flow);
     }
   }
   return r;

@@ -13,7 +13,7 @@
 #include "options.hpp"
 #include "profile.hpp"
 #include "rheology.hpp"
-#include "run_parameters.hpp"
+#include "run.hpp"
 #include "run_input.hpp"
 #include "statistics.hpp"
 #include "tessellation.hpp"

@@ -10,6 +10,7 @@
 
 #include "error.hpp"
 #include "frame_observables.hpp"
+#include "run_parameters.hpp"
 #include "lammps_dump.hpp"
 #include "trajectory.hpp"
 #include "version.hpp"
@@ -403,8 +404,8 @@ ImportSummary import_lammps(const LammpsImport& o, const std::string& command_li
       {"version", granshear_version},
       {"command_line", command_line},
       {"grains", std::to_string(snapshot.rows)},
-      {"inertial_number", show(summary.inertial_number)},
-      {"cohesion_number", show(o.cohesion_number)},
+      {std::string(key_of(&SimParameters::inertial_number)), show(summary.inertial_number)},
+      {std::string(key_of(&SimParameters::cohesion_number)), show(o.cohesion_number)},
       {"imported_from", o.input},
       {"imported_contacts", o.contacts.empty() ? "none" : o.contacts},
       {"import_length_unit", show(u.length)},

@@ -33,7 +33,7 @@ const Frame& configuration(std::int64_t n) {
       ArchiveReader reader(path);
       it = cache.emplace(n, reader.read_frame(reader.frame_count() - 1)).first;
     } else {
-      sim::SimParameters p;
+      SimParameters p;
       p.grains = n;
       p.initial_solid_fraction = 0.5;
       it = cache.emplace(n, sim::Simulation(p).frame()).first;

@@ -17,7 +17,7 @@
 #include "best_of.hpp"
 #include "network.hpp"
 #include "rheology.hpp"
-#include "run_parameters.hpp"
+#include "run.hpp"
 
 namespace {
 
@@ -44,9 +44,9 @@ int main(int argc, char** argv) {
       read.clear();
       for (std::size_t k = from; k < count; ++k) read.push_back(reader.read_frame(k));
     });
-    const double rate = analyze::shear_rate_of(reader.parameters());
-    const analyze::FrictionLimit limit{analyze::numeric_parameter(reader.parameters(), "friction", NAN),
-                                       analyze::numeric_parameter(reader.parameters(), "stiffness", NAN), false};
+    const double rate = shear_rate_of(reader.parameters());
+    const analyze::FrictionLimit limit{numeric_parameter(reader.parameters(), key_of(&SimParameters::friction), NAN),
+                                       numeric_parameter(reader.parameters(), key_of(&SimParameters::stiffness), NAN), false};
     analyze::NetworkAnalysis::Options bare, with_rdf;
     bare.rdf_max = 0.0;
     double contacts = 0.0;

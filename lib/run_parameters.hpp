@@ -12,7 +12,7 @@
 #include "error.hpp"
 #include "frame.hpp"
 
-namespace gs::sim {
+namespace gs {
 
 /// The physics of a run (docs/model.md). Defaults follow the paper (Rognon et al.):
 /// k_n/P = 1e4, e = 0.1, μ = 0.4, 20 % polydispersity; the cell and control defaults are
@@ -87,6 +87,11 @@ struct ParameterRow {
 /// The table: every run parameter once, in the order of the help text.
 std::span<const ParameterRow> run_parameter_table();
 
+/// The key of the table's row that holds `field` (&SimParameters::cohesion_number →
+/// "cohesion_number"): the one spelling of a parameter's name. Throws std::logic_error for a
+/// field without a row.
+std::string_view key_of(ParameterRow::Field field);
+
 /// The command-line flag of a parameter key ("time_step" → "time-step").
 std::string flag_of(std::string_view key);
 /// The value of a row in its text form (as /parameters stores it).
@@ -107,4 +112,4 @@ struct ContactScales {
 /// Scales of a run whose lightest pair has reduced mass `lightest_pair_mass`.
 ContactScales contact_scales(const SimParameters& p, double lightest_pair_mass);
 
-}  // namespace gs::sim
+}  // namespace gs

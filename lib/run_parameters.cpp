@@ -1,14 +1,15 @@
-#include "parameters.hpp"
+#include "run_parameters.hpp"
 
 #include <array>
 #include <charconv>
 #include <cerrno>
+#include <stdexcept>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
 #include <type_traits>
 
-namespace gs::sim {
+namespace gs {
 
 namespace {
 
@@ -215,4 +216,10 @@ ContactScales contact_scales(const SimParameters& p, double lightest_pair_mass) 
   return c;
 }
 
-}  // namespace gs::sim
+std::string_view key_of(ParameterRow::Field field) {
+  for (const ParameterRow& row : run_parameter_table())
+    if (row.field == field) return row.key;
+  throw std::logic_error("a run parameter field without a row in the table");
+}
+
+}  // namespace gs
