@@ -60,6 +60,15 @@ target_compile_definitions(gs_lib PRIVATE ${HDF5_DEFINITIONS})
 
 include(sim/sources.cmake)
 include(analyze/sources.cmake)
+option(GS_PYTHON "Build the Python module granshear._core (docs/python.md)" ON)
+if(GS_PYTHON)
+  # Debian's interpreter, whose packages (numpy, pytest, h5py) the module and its tests use,
+  # whatever python3 comes first on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  include(python/sources.cmake)
+endif()
 
 if(GS_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,8 @@ cd "$(dirname "$0")"
 
 packages=(build-essential cmake pkg-config libhdf5-dev zlib1g-dev hdf5-tools libcgal-dev libfftw3-dev
           libboost-program-options-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          python3-h5py python3-matplotlib python3-numpy snakemake lammps python3-ase universal-ctags)
+          python3-h5py python3-matplotlib python3-numpy snakemake lammps python3-ase universal-ctags
+          pybind11-dev python3-dev python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

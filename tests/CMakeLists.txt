@@ -113,3 +113,10 @@ set_tests_properties(validate.slurm PROPERTIES LABELS validate TIMEOUT 900 SKIP_
 # analyze/'s rooms and the length of its functions (README, "Layout").
 add_test(NAME layout.rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.rooms PROPERTIES LABELS unit TIMEOUT 60)
+
+# The Python module against the commands' JSON (python/tests, pytest from Debian).
+if(GS_PYTHON)
+  add_test(NAME python.api COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python.api PROPERTIES LABELS integration TIMEOUT 300
+                       ENVIRONMENT "GS_BUILD=${PROJECT_BINARY_DIR};GRANSHEAR_BUILD=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python;OMP_WAIT_POLICY=PASSIVE")
+endif()

@@ -1,0 +1,258 @@
+// The Python module's analyses of the local solid fraction and of the contacts' persistence, the
+// steady-state rheology and the laws (docs/python.md). Each is the analysis of analyze/analyses
+// as gs-analyze runs it: a constructor that validates, compute or accumulate, then arrays.
+#include <memory>
+
+#include "convert.hpp"
+#include "correlation.hpp"
+#include "error.hpp"
+#include "frame_observables.hpp"
+#include "laws.hpp"
+#include "persistence.hpp"
+#include "rheology.hpp"
+#include "tessellation.hpp"
+
+namespace gs::python {
+
+namespace {
+
+using namespace gs::analyze;
+
+void bind_tessellation(py::module_& m) {
+  py::class_<RadicalTessellation>(m, "RadicalTessellation", R"(The radical (power) tessellation of a frame
+with CGAL, periodic under the Lees-Edwards shift (docs/structure.md): cell areas, local solid
+fractions nu_i = pi r_i^2 / A_i (0 for hidden grains), the areas' sum checked against L H.
+margin 0 is automatic (widened until every cell is verified).)")
+      .def(py::init<double>(), py::arg("margin") = 0.0)
+      .def(
+          "compute", [](RadicalTessellation& t, const Frame& f) -> RadicalTessellation& {
+            t.compute(f);
+            return t;
+          },
+          py::arg("frame"), py::return_value_policy::reference_internal)
+      .def_property_readonly("areas", [](const RadicalTessellation& t) { return to_numpy(t.areas()); })
+      .def_property_readonly("solid_fractions", [](const RadicalTessellation& t) { return to_numpy(t.solid_fractions()); })
+      .def_property_readonly("hidden_count", &RadicalTessellation::hidden_count)
+      .def_property_readonly("area_error", &RadicalTessellation::area_error)
+      .def_property_readonly("used_margin", &RadicalTessellation::used_margin)
+      .def("locate", [](const RadicalTessellation& t, double x, double y) { return t.locate({x, y}); }, py::arg("x"),
+           py::arg("y"), "the grain whose cell holds the point (x, y) of the primary cell");
+
+  py::class_<TessellationStatistics>(m, "TessellationStatistics",
+                                     "gs-analyze tessellate's figures over frames: add(tessellation) per frame, then summary()")
+      .def(py::init<double>(), py::arg("margin") = 0.0)
+      .def("add", [](TessellationStatistics& s, const RadicalTessellation& t) { s.add(tessellated_frame(t)); })
+      .def_property_readonly("frames", &TessellationStatistics::frames)
+      .def("summary", [](const TessellationStatistics& s) {
+        const TessellationSummary t = s.summary();
+        py::dict d;
+        d["frames"] = t.frames;
+        d["hidden_grains"] = t.hidden_grains;
+        d["max_area_error"] = t.max_area_error;
+        d["mean_local_solid_fraction"] = t.mean_local_solid_fraction;
+        d["min_local_solid_fraction"] = t.min_local_solid_fraction;
+        d["max_local_solid_fraction"] = t.max_local_solid_fraction;
+        d["margin"] = t.margin;
+        return d;
+      });
+}
+
+/// LocalSolidFractionCorrelation with its own tessellation, frames one after another.
+class Correlation {
+ public:
+  Correlation(const std::string& method, double spacing, double max_radius, double margin)
+      : m_correlation(LocalSolidFractionCorrelation::parse_method(method), spacing, max_radius), m_tessellation(margin) {}
+  void accumulate(const Frame& frame) {
+    m_correlation.add(m_correlation.terms(frame, [&]() -> const RadicalTessellation& {
+      m_tessellation.compute(frame);
+      return m_tessellation;
+    }), frame.strain);
+  }
+  LocalSolidFractionCorrelation::Summary summary(double fit_min) const { return m_correlation.summary(fit_min); }
+  std::size_t frames() const { return m_correlation.frames(); }
+
+ private:
+  LocalSolidFractionCorrelation m_correlation;
+  RadicalTessellation m_tessellation;
+};
+
+void bind_correlation(py::module_& m) {
+  py::class_<Correlation>(m, "Correlation", R"(The autocorrelation F(R) of the local solid fraction field,
+frame-averaged and radially averaged (gs-analyze correlate): method 'fft' or 'direct' on a grid
+of the given spacing, or 'grains' over grain pairs (spacing: the distance bin); nu_i from a
+frame's own local_solid_fraction when it has one, else from its tessellation.)")
+      .def(py::init<const std::string&, double, double, double>(), py::arg("method") = "fft", py::arg("spacing") = 0.25,
+           py::arg("max_radius") = 10.0, py::arg("margin") = 0.0)
+      .def("accumulate", &Correlation::accumulate, py::arg("frame"))
+      .def_property_readonly("frames", &Correlation::frames)
+      .def(
+          "summary",
+          [](const Correlation& c, double fit_min) {
+            const auto s = c.summary(fit_min);
+            py::dict d;
+            d["frames"] = s.frames;
+            d["from_strain"] = s.from_strain;
+            d["to_strain"] = s.to_strain;
+            d["method"] = LocalSolidFractionCorrelation::method_name(s.method);
+            d["spacing"] = s.spacing;
+            d["R"] = to_numpy(s.radii);
+            d["F"] = to_numpy(s.values);
+            d["anisotropy"] = s.anisotropy;
+            d["correlation_length"] = fit(s.fit);
+            return d;
+          },
+          py::arg("fit_min") = -1.0, "F(R) and its fit A exp(-R/L_c) from fit_min (< 0: the command's default)");
+}
+
+void bind_persistence(py::module_& m) {
+  py::class_<ContactPersistence>(m, "ContactPersistence", R"(Contact persistence P(D), D = shear rate x T,
+averaged over time origins (gs-analyze persistence): accumulate(frame) in order, compute(),
+then the arrays and summary(floor) with D_p.)")
+      .def(py::init<std::size_t>(), py::arg("max_lag") = 0)
+      .def("accumulate", &ContactPersistence::add, py::arg("frame"))
+      .def("compute", [](ContactPersistence& p) -> ContactPersistence& {
+        p.compute();
+        return p;
+      }, py::return_value_policy::reference_internal)
+      .def_property_readonly("frames", &ContactPersistence::frames)
+      .def_property_readonly("strain_lags", [](const ContactPersistence& p) { return to_numpy(p.strain_lags()); })
+      .def_property_readonly("time_lags", [](const ContactPersistence& p) { return to_numpy(p.time_lags()); })
+      .def_property_readonly("values", [](const ContactPersistence& p) { return to_numpy(p.values()); })
+      .def_property_readonly("too_coarse", &ContactPersistence::too_coarse,
+                             "frames further apart than the 0.1 of strain P(D) needs (D_p biased upwards)")
+      .def(
+          "summary",
+          [](const ContactPersistence& p, double floor) {
+            const auto s = p.summary(floor);
+            py::dict d;
+            d["frames"] = s.frames;
+            d["from_strain"] = s.from_strain;
+            d["T"] = to_numpy(s.time_lags);
+            d["D"] = to_numpy(s.strain_lags);
+            d["P"] = to_numpy(s.values);
+            d["persistence_strain"] = fit(s.fit);
+            d["too_coarse"] = s.too_coarse;
+            return d;
+          },
+          py::arg("floor") = 0.05);
+}
+
+std::vector<Observables> observables_from(const py::dict& o) {
+  for (const char* key : {"step", "time", "strain", "stress", "pressure", "solid_fraction", "coordination"})
+    if (!o.contains(key)) throw py::value_error(std::string("observables: no '") + key + "' array");
+  const auto strain = to_vector<double>(o["strain"].cast<Doubles>(), "observables['strain']");
+  const auto n = static_cast<py::ssize_t>(strain.size());
+  const auto step = to_vector<std::int64_t>(o["step"].cast<py::array_t<std::int64_t, py::array::forcecast>>(), "observables['step']", n);
+  const auto time = to_vector<double>(o["time"].cast<Doubles>(), "observables['time']", n);
+  const auto pressure = to_vector<double>(o["pressure"].cast<Doubles>(), "observables['pressure']", n);
+  const auto nu = to_vector<double>(o["solid_fraction"].cast<Doubles>(), "observables['solid_fraction']", n);
+  const auto z = to_vector<double>(o["coordination"].cast<Doubles>(), "observables['coordination']", n);
+  const Doubles stress = o["stress"].cast<Doubles>();
+  if (stress.ndim() != 2 || stress.shape(0) != n || stress.shape(1) != 4)
+    throw py::value_error("observables['stress'] must be an array of shape (n, 4)");
+  auto s = stress.unchecked<2>();
+  std::vector<Observables> out(strain.size());
+  for (py::ssize_t k = 0; k < n; ++k) {
+    Observables& x = out[k];
+    x.step = step[k];
+    x.time = time[k];
+    x.strain = strain[k];
+    for (int c = 0; c < 4; ++c) x.stress[c] = s(k, c);
+    x.pressure = pressure[k];
+    x.solid_fraction = nu[k];
+    x.coordination = z[k];
+  }
+  return out;
+}
+
+py::dict rheology_dict(const Rheology& r) {
+  py::dict d;
+  d["inertial_number"] = r.inertial_number;
+  d["measured_inertial_number"] = r.measured_inertial_number;
+  d["cohesion_number"] = r.cohesion_number;
+  d["steady_from_strain"] = r.steady_strain;
+  d["samples"] = r.samples;
+  d["steady_samples"] = r.steady_samples;
+  d["solid_fraction"] = estimate(r.solid_fraction);
+  d["sigma_yy"] = estimate(r.pressure);
+  d["shear_stress"] = estimate(r.shear_stress);
+  d["effective_friction"] = estimate(r.friction);
+  d["coordination"] = estimate(r.coordination);
+  d["steady"] = r.steady;
+  d["verdict"] = r.verdict;
+  d["flow_state"] = r.flow_state;
+  d["law_point"] = r.law_point();
+  return d;
+}
+
+void bind_rheology(py::module_& m) {
+  py::class_<Rheology>(m, "Rheology", R"(The steady-state rheology of a run (gs-analyze rheology): from its
+observable samples (Run.observables()) at imposed I and eta, where the steady state starts, the
+block averages of nu, sigma_yy, S = -sigma_xy, mu* = <S>/<P> (a ratio of means) and z over it,
+and the verdict.)")
+      .def(py::init([](const py::dict& observables, double inertial_number, double cohesion_number) {
+             return steady_rheology(observables_from(observables), inertial_number, cohesion_number);
+           }),
+           py::arg("observables"), py::arg("inertial_number"), py::arg("cohesion_number"))
+      .def_readonly("steady_strain", &Rheology::steady_strain)
+      .def_readonly("steady", &Rheology::steady)
+      .def_readonly("verdict", &Rheology::verdict)
+      .def_property_readonly("effective_friction", [](const Rheology& r) { return estimate(r.friction); })
+      .def_property_readonly("solid_fraction", [](const Rheology& r) { return estimate(r.solid_fraction); })
+      .def("take_flow", &Rheology::take_flow, py::arg("profile"), "the flow state of the profile of its steady frames")
+      .def("summary", &rheology_dict);
+
+  m.def(
+      "fit_laws",
+      [](const std::vector<Rheology>& runs, double max_chi2) {
+        py::list out;
+        for (const LawFit& f : fit_laws(runs, max_chi2)) {
+          py::dict d;
+          d["cohesion_number"] = f.cohesion_number;
+          d["runs"] = f.runs;
+          d["fitted_runs"] = f.points;
+          d["nu_max"] = f.dilatancy.intercept;
+          d["nu_max_error"] = f.dilatancy.intercept_error;
+          d["a"] = -f.dilatancy.slope;
+          d["a_error"] = f.dilatancy.slope_error;
+          d["dilatancy_reduced_chi2"] = f.dilatancy.reduced_chi2;
+          d["dilatancy_verdict"] = f.dilatancy_verdict;
+          d["mu_min"] = f.friction.intercept;
+          d["mu_min_error"] = f.friction.intercept_error;
+          d["b"] = f.friction.slope;
+          d["b_error"] = f.friction.slope_error;
+          d["friction_reduced_chi2"] = f.friction.reduced_chi2;
+          d["friction_verdict"] = f.friction_verdict;
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("runs"), py::arg("max_chi2") = 4.0,
+      "nu = nu_max - a I and mu* = mu*_min + b I for each eta over the runs that are law points (gs-analyze laws)");
+
+  m.def(
+      "frame_observables",
+      [](const Frame& f, double shear_rate) {
+        const Observables o = frame_observables(f, shear_rate);
+        py::dict d;
+        d["stress"] = to_numpy(std::vector<double>(o.stress, o.stress + 4));
+        d["pressure"] = o.pressure;
+        d["solid_fraction"] = o.solid_fraction;
+        d["coordination"] = o.coordination;
+        d["kinetic_energy"] = o.kinetic_energy;
+        return d;
+      },
+      py::arg("frame"), py::arg("shear_rate"),
+      "sigma (xx, xy, yx, yy), P, nu, z and E_k of a frame from its grains and contacts, as gs-sim writes them");
+}
+
+}  // namespace
+
+void bind_analyses(py::module_& m) {
+  bind_tessellation(m);
+  bind_correlation(m);
+  bind_persistence(m);
+  bind_rheology(m);
+}
+
+}  // namespace gs::python
