@@ -201,12 +201,16 @@ RunParameters RunParameters::from_parameters(const Parameters& p) { return parse
 // The schedule and other keys (provenance) are not the physics: a checkpoint holds only these.
 SimParameters SimParameters::from_parameters(const Parameters& p) { return parse_rows(p, true).physics; }
 
+double damping_ratio(double restitution) {
+  const double log_e = std::log(restitution);
+  return -log_e / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e);
+}
+
 ContactScales contact_scales(const SimParameters& p, double lightest_pair_mass) {
   ContactScales c{};
   c.shear_rate = p.inertial_number;  // sqrt(P/m) = 1
   c.surface_energy = std::sqrt(2.0 * p.stiffness * p.cohesion_number);
-  const double log_e = std::log(p.restitution);
-  c.damping_ratio = -log_e / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e);
+  c.damping_ratio = damping_ratio(p.restitution);
   const double omega0 = std::sqrt(p.stiffness / lightest_pair_mass);
   c.collision_time = std::numbers::pi / (omega0 * std::sqrt(1.0 - c.damping_ratio * c.damping_ratio));
   // Tangential mode of two disks (I = m r²/2): effective mass m_ij / 3.

@@ -109,6 +109,10 @@ struct ContactScales {
   double dt;
 };
 
+/// ζ = −ln e / sqrt(π² + ln² e): the damping ratio of the linear spring-dashpot whose binary
+/// collision has restitution e (docs/model.md).
+double damping_ratio(double restitution);
+
 /// Scales of a run whose lightest pair has reduced mass `lightest_pair_mass`.
 ContactScales contact_scales(const SimParameters& p, double lightest_pair_mass);
 

@@ -10,6 +10,8 @@
 #include "laws.hpp"
 #include "persistence.hpp"
 #include "rheology.hpp"
+#include "run_parameters.hpp"
+#include "statistics.hpp"
 #include "tessellation.hpp"
 
 namespace gs::python {
@@ -230,6 +232,14 @@ and the verdict.)")
       py::arg("runs"), py::arg("max_chi2") = 4.0,
       "nu = nu_max - a I and mu* = mu*_min + b I for each eta over the runs that are law points (gs-analyze laws)");
 
+  m.def(
+      "block_average",
+      [](const Doubles& series) { return estimate(block_average(to_vector<double>(series, "series"))); },
+      py::arg("series"),
+      "mean and standard error of a correlated series by blocking (Flyvbjerg & Petersen 1989), as every "
+      "analysis estimates its errors");
+  m.def("damping_ratio", &damping_ratio, py::arg("restitution"),
+        "zeta = -ln e / sqrt(pi^2 + ln^2 e) of the spring-dashpot whose binary collision has restitution e");
   m.def(
       "frame_observables",
       [](const Frame& f, double shear_rate) {

@@ -124,6 +124,9 @@ def test_rheology_profile_and_laws_match_the_commands(run_path):
     assert summary["steady_from_strain"] == report["steady_from_strain"]
     for key in ("solid_fraction", "sigma_yy", "shear_stress", "effective_friction", "coordination"):
         same_estimate(summary[key], report[key])
+    observables = run.observables()
+    steady = observables["strain"] >= summary["steady_from_strain"]
+    same_estimate(gs.block_average(observables["solid_fraction"][steady]), report["solid_fraction"])
     mu = summary["effective_friction"]["mean"]
     assert mu == summary["shear_stress"]["mean"] / summary["sigma_yy"]["mean"]  # a ratio of means
     profile = gs.FlowProfile(run.shear_rate)
@@ -213,6 +216,13 @@ def test_a_frame_of_ones_own_arrays_tessellates_to_the_cell():
     assert frame.mass.mean() == pytest.approx(1.0)  # one density, mean mass 1 (docs/notation.md)
     tessellation = gs.RadicalTessellation().compute(frame)
     assert tessellation.areas.sum() == pytest.approx(box.area, rel=1e-10)
+
+
+def test_damping_ratio_gives_back_its_restitution():
+    # A linear spring-dashpot collision restitutes e = exp(-zeta pi / sqrt(1 - zeta^2)).
+    for e in (0.1, 0.5, 0.9):
+        zeta = gs.damping_ratio(e)
+        assert math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2)) == pytest.approx(e, rel=1e-12)
 
 
 def test_bad_arguments_raise_with_the_value():

@@ -10,20 +10,16 @@ import os
 
 import numpy as np
 
+import granshear
+
 ENGINES = ("gs-sim", "lammps")
 
 
 def block_error(series):
     """Standard error of the mean of a correlated series by blocking, as gs-analyze computes it
-    for its own series (analyze/analyses/statistics.hpp, Flyvbjerg & Petersen 1989): halve the series
-    into pair means while at least 8 remain, keep the largest error estimate. Here for LAMMPS's
-    thermo rows, which are in its log, not in a trajectory."""
-    x = np.asarray(series, float)
-    mean, best = x.mean(), 0.0
-    while len(x) >= 8:
-        best = max(best, math.sqrt(((x - mean) ** 2).sum() / (len(x) - 1) / len(x)))
-        x = 0.5 * (x[0:len(x) // 2 * 2:2] + x[1:len(x) // 2 * 2:2])
-    return best
+    for its own series (granshear.block_average): here for LAMMPS's thermo rows, which are in
+    its log, not in a trajectory."""
+    return granshear.block_average(np.asarray(series, float))["error"]
 
 
 def lammps_virial(log, from_time):

@@ -23,7 +23,7 @@ volume of the sphere, not per area.
 import argparse
 import math
 
-import h5py
+import granshear
 
 
 def tsuji_alpha(x):
@@ -52,15 +52,11 @@ def main(argv=None):
                         help="also write in.flow, dumping every STEPS_PER_DUMP steps")
     o = parser.parse_args(argv)
 
-    with h5py.File(o.frame, "r") as f:
-        d = f["particles/disks"]
-        x = d["position/value"][-1]
-        v = d["velocity/value"][-1]
-        w = d["angular_velocity/value"][-1]
-        r = d["radius"][:]
-        m = d["mass"][:]
-        (L, _), (delta, H) = d["box/edges/value"][-1]
-        p = {k: (val.decode() if isinstance(val, bytes) else val) for k, val in f["parameters"].attrs.items()}
+    run = granshear.Run(o.frame)
+    frame = run.frame(run.frame_count - 1)
+    x, v, w, r, m = frame.position, frame.velocity, frame.angular_velocity, frame.radius, frame.mass
+    L, H, delta = frame.box.length, frame.box.height, frame.box.offset
+    p = run.parameters
 
     kn = float(p["stiffness"])
     kt = kn * float(p["stiffness_ratio"])
@@ -69,7 +65,7 @@ def main(argv=None):
     dt = float(p["time_step_absolute"])
     e = float(p["restitution"])
     g_p = float(p["pressure_damping"])
-    zeta = -math.log(e) / math.sqrt(math.pi ** 2 + math.log(e) ** 2)
+    zeta = granshear.damping_ratio(e)
     gamma_n = 2 * zeta * math.sqrt(0.5 * kn) / 0.5  # g_n / m_eff for the mean pair (m_eff = 1/2)
     n = len(r)
     density = m[0] / (math.pi * r[0] ** 2)  # LAMMPS reads a 2D density as mass per area
