@@ -241,3 +241,11 @@ def test_bad_arguments_raise_with_the_value():
         gs.Run("no-such-run.h5")
     with pytest.raises(gs.InputError):
         gs.Frame(box, np.array([[1.0, 1.0]]), np.array([-0.5]))  # a negative radius
+
+
+def test_the_worked_example_runs_as_docs_python_md_writes_it(run_path, tmp_path):
+    example = os.path.join(os.path.dirname(__file__), "..", "examples", "local_solid_fraction.py")
+    picture = tmp_path / "nu.png"
+    out = subprocess.run(["/usr/bin/python3", example, run_path, str(picture)], check=True, capture_output=True,
+                         text=True, env={**os.environ})
+    assert "mean nu_i" in out.stdout and picture.stat().st_size > 10000
