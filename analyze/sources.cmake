@@ -29,6 +29,7 @@ target_link_libraries(gs_formats PUBLIC gs_analyses ZLIB::ZLIB)
 add_library(gs_commands STATIC
   analyze/commands/run_input.cpp
   analyze/commands/rheology_report.cpp
+  analyze/commands/reports.cpp
   analyze/commands/io_commands.cpp
   analyze/commands/analysis_commands.cpp
   analyze/commands/structure_commands.cpp

@@ -14,6 +14,7 @@
 #include "error.hpp"
 #include "frame_pipeline.hpp"
 #include "json.hpp"
+#include "reports.hpp"
 #include "laws.hpp"
 #include "options.hpp"
 #include "persistence.hpp"
@@ -28,19 +29,6 @@
 namespace gs::analyze {
 
 namespace {
-
-Json fit_json(const ExponentialFit& f) {
-  return Json()
-      .number("scale", f.holds ? f.scale : NAN)
-      .number("scale_error", f.holds ? f.scale_error : NAN)
-      .number("amplitude", f.amplitude)
-      .number("range_min", f.x_min)
-      .number("range_max", f.x_max)
-      .integer("points", static_cast<long long>(f.points))
-      .number("residual", f.residual)
-      .boolean("holds", f.holds)
-      .text("verdict", f.verdict);
-}
 
 void require_positive(const std::string& flag, double value) {
   if (!(value > 0 && std::isfinite(value))) throw UsageError(flag + " must be > 0 and finite; got " + show(value));
@@ -197,16 +185,7 @@ int tessellate(int argc, char** argv) {
   const TessellationSummary t = statistics.summary();
   if (output == "-") return exit_ok;  // stdout carries the frames
   if (vm.count("json")) {
-    std::cout << Json()
-                     .integer("frames", static_cast<long long>(t.frames))
-                     .integer("hidden_grains", static_cast<long long>(t.hidden_grains))
-                     .number("max_area_error", t.max_area_error)
-                     .number("mean_local_solid_fraction", t.mean_local_solid_fraction)
-                     .number("min_local_solid_fraction", t.min_local_solid_fraction)
-                     .number("max_local_solid_fraction", t.max_local_solid_fraction)
-                     .number("margin", t.margin)
-                     .str()
-              << "\n";
+    std::cout << tessellate_json(t).str() << "\n";
   } else {
     std::cout << std::setprecision(6) << "frames                " << t.frames << "\n"
               << "hidden grains         " << t.hidden_grains << "\n"
@@ -269,19 +248,7 @@ int correlate(int argc, char** argv) {
   if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
   const auto s = correlation.summary(vm.count("fit-min") ? fit_min : -1.0);
   if (vm.count("json")) {
-    std::cout << Json()
-                     .integer("frames", static_cast<long long>(s.frames))
-                     .number("from_strain", s.from_strain)
-                     .number("to_strain", s.to_strain)
-                     .text("frames_from", start.basis)
-                     .text("method", method)
-                     .number("spacing", spacing)
-                     .array("R", s.radii)
-                     .array("F", s.values)
-                     .number("anisotropy", s.anisotropy)
-                     .object("correlation_length", fit_json(s.fit))
-                     .str()
-              << "\n";
+    std::cout << correlate_json(s, start.basis, method).str() << "\n";
     return exit_ok;
   }
   std::cout << "# frames " << s.frames << " (strain " << brief(s.from_strain) << " to " << brief(s.to_strain)
@@ -349,15 +316,7 @@ int persistence(int argc, char** argv) {
   if (vm.count("json")) {
     std::vector<Json> runs;
     for (std::size_t c = 0; c < curves.size(); ++c)
-      runs.push_back(Json()
-                         .text("source", names[c])
-                         .integer("frames", static_cast<long long>(summaries[c].frames))
-                         .number("from_strain", summaries[c].from_strain)
-                         .text("frames_from", starts[c].basis)
-                         .array("T", summaries[c].time_lags)
-                         .array("D", summaries[c].strain_lags)
-                         .array("P", summaries[c].values)
-                         .object("persistence_strain", fit_json(summaries[c].fit)));
+      runs.push_back(persistence_json(names[c], summaries[c], starts[c].basis));
     Json report;
     report.objects("runs", runs);
     if (curves.size() > 1) report.number("collapse_max_difference", collapse).boolean("collapse", collapse < 0.05);

@@ -12,6 +12,7 @@
 #include "error.hpp"
 #include "frame_pipeline.hpp"
 #include "json.hpp"
+#include "reports.hpp"
 #include "network.hpp"
 #include "options.hpp"
 #include "rheology.hpp"
@@ -21,12 +22,6 @@
 namespace gs::analyze {
 
 namespace {
-
-Json estimate(const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error); }
-
-Json anisotropy(const Estimate& a, double direction) {
-  return Json().number("mean", a.mean).number("error", a.error).number("direction_deg", direction);
-}
 
 /// The friction limit of a run: the options where given, else its /parameters.
 FrictionLimit friction_limit(const Parameters& p, const po::variables_map& vm, std::string& basis) {
@@ -49,77 +44,6 @@ FrictionLimit friction_limit(const Parameters& p, const po::variables_map& vm, s
                         : "unknown (no friction or stiffness in the run's parameters: pass --friction, "
                           "--stiffness, --coulomb-limit)";
   return limit;
-}
-
-/// What the network command reports beside the analysis's summary.
-struct NetworkRun {
-  std::string source, frames_from, friction_law;
-  std::size_t frames_without_contacts = 0;
-  bool normal_only = false;
-};
-
-Json network_json(const NetworkRun& run, const NetworkAnalysis& analysis, const NetworkAnalysis::Summary& s,
-                  bool per_frame) {
-  Json parts;
-  for (std::size_t k = 0; k < s.part_names.size(); ++k)
-    parts.object(s.part_names[k], Json().object("share_of_p", estimate(s.share_p[k])).object("share_of_mu", estimate(s.share_mu[k])));
-  parts.object("kinetic", Json().object("share_of_p", estimate(s.kinetic_share_p)).object("share_of_mu", estimate(s.kinetic_share_mu)));
-  Json out;
-  out.text("source", run.source)
-      .integer("frames", static_cast<long long>(s.frames))
-      .number("from_strain", s.from_strain)
-      .number("to_strain", s.to_strain)
-      .text("frames_from", run.frames_from)
-      .integer("frames_without_contacts", static_cast<long long>(run.frames_without_contacts))
-      .text("friction_law", run.friction_law)
-      .text("tangential_force", run.normal_only ? "absent" : "present")
-      .object("sigma_yy", estimate(s.pressure))
-      .object("mu", estimate(s.mu))
-      .object("stress_parts", parts)
-      .object("anisotropy", Json()
-                                .object("a_c", anisotropy(s.a_c, s.theta_c))
-                                .object("a_n", anisotropy(s.a_n, s.theta_n))
-                                .object("a_t", anisotropy(s.a_t, s.theta_t))
-                                .object("a_l", anisotropy(s.a_l, s.theta_l)))
-      .object("stress_force_fabric", Json()
-                                         .object("mu_sff", estimate(s.mu_sff))
-                                         .object("error", estimate(s.sff_error))
-                                         .object("mu_sff_aligned", estimate(s.mu_sff_aligned))
-                                         .object("aligned_error", estimate(s.sff_aligned_error))
-                                         .object("contact_q_over_p", estimate(s.q_over_p)))
-      .object("contacts", Json()
-                              .object("tensile_fraction", estimate(s.tensile_fraction))
-                              .object("strong_fraction", estimate(s.strong_fraction))
-                              .object("sliding_fraction", estimate(s.sliding_fraction))
-                              .object("unfrictioned_fraction", estimate(s.unfrictioned_fraction))
-                              .object("rattler_fraction", estimate(s.rattler_fraction))
-                              .object("coordination", estimate(s.coordination))
-                              .object("coordination_without_rattlers", estimate(s.coordination_without_rattlers)))
-      .object("normal_force_distribution", Json().number("bin", analysis.options().force_bin).array("x", s.force_x).array("density", s.force_density))
-      .object("mobilisation_distribution", Json().array("x", s.mobilisation_x).array("density", s.mobilisation_density))
-      .object("angular", Json()
-                             .array("theta_deg", s.angle_deg)
-                             .array("density", s.angle_density)
-                             .array("normal_force", s.angle_normal)
-                             .array("tangential_force", s.angle_tangential)
-                             .array("branch", s.angle_branch))
-      .object("pair_correlation", Json().array("r", s.rdf_r).array("g", s.rdf_g));
-  if (per_frame) {
-    auto column = [&](auto value) {
-      std::vector<double> v;
-      for (const NetworkFrame& f : analysis.per_frame()) v.push_back(value(f));
-      return v;
-    };
-    out.object("per_frame", Json()
-                                .array("strain", column([](const NetworkFrame& f) { return f.strain; }))
-                                .array("mu", column([](const NetworkFrame& f) { return f.mu; }))
-                                .array("mu_sff", column([](const NetworkFrame& f) { return f.mu_sff; }))
-                                .array("a_c", column([](const NetworkFrame& f) { return f.fabric.magnitude(); }))
-                                .array("a_n", column([](const NetworkFrame& f) { return f.normal.magnitude(); }))
-                                .array("a_t", column([](const NetworkFrame& f) { return f.tangential.magnitude(); }))
-                                .array("a_l", column([](const NetworkFrame& f) { return f.branch.magnitude(); })));
-  }
-  return out;
 }
 
 void print_network(const NetworkRun& run, const NetworkAnalysis::Summary& s) {

@@ -10,6 +10,7 @@
 #include "error.hpp"
 #include "frame_pipeline.hpp"
 #include "json.hpp"
+#include "reports.hpp"
 #include "options.hpp"
 #include "profile.hpp"
 #include "rheology.hpp"
@@ -22,71 +23,6 @@
 namespace gs::analyze {
 
 namespace {
-
-Json estimate_json(const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error); }
-
-/// The JSON of `clusters --json`; with `labels`, the last frame's cluster (and void) of each grain.
-Json clusters_json(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,
-                   const VoidRegions* regions, bool labels) {
-  const ClusterLifetimes& life = s.lifetime;
-  Json out;
-  out.text("source", source)
-      .text("bond_rule", bond_rule_name(clusters.rule()))
-      .number("duration", clusters.rule() == BondRule::lasting ? clusters.min_duration() : NAN)
-      .number("from_strain", s.from_strain)
-      .number("to_strain", s.to_strain)
-      .number("frames", double(s.frames))
-      .integer("frames_without_history", static_cast<long long>(s.frames_without_history))
-      .object("mass_weighted_size", estimate_json(s.mass_weighted_size))
-      .object("largest_fraction", estimate_json(s.largest_fraction))
-      .object("clusters_per_frame", estimate_json(s.clusters_per_frame))
-      .object("percolating_mass_fraction", estimate_json(s.percolating_mass_fraction))
-      .number("percolates_x", s.percolates_x)
-      .number("percolates_y", s.percolates_y)
-      .object("size_distribution", Json().array("size", s.sizes).array("clusters_per_frame", s.clusters_per_frame_of_size))
-      .object("lifetime", Json()
-                              .integer("tracked_size", static_cast<long long>(clusters.tracked_size()))
-                              .integer("completed", static_cast<long long>(life.completed))
-                              .integer("censored", static_cast<long long>(life.censored))
-                              .number("mean", life.mean)
-                              .number("size_weighted_mean", life.size_weighted_mean)
-                              .number("longest", life.longest)
-                              .number("survival_per_frame", life.survival_per_frame)
-                              .number("frame_interval", s.frame_interval))
-      .array("strain", s.strain)
-      .array("largest_fraction_per_frame", s.largest_fraction_per_frame)
-      .array("mass_weighted_size_per_frame", s.mass_weighted_size_per_frame);
-  if (regions) {
-    const VoidSummary v = regions->summary();
-    out.object("voids", Json()
-                            .number("threshold", v.threshold)
-                            .object("void_fraction", estimate_json(v.void_fraction))
-                            .object("largest_area", estimate_json(v.largest_area))
-                            .object("voids_per_frame", estimate_json(v.voids_per_frame))
-                            .number("spans_x", v.spans_x)
-                            .number("spans_y", v.spans_y)
-                            .object("area_distribution",
-                                    Json().array("edges", v.area_edges).array("voids_per_frame", v.voids_per_frame_of_area))
-                            .array("void_fraction_per_frame", v.void_fraction_per_frame));
-  }
-  if (labels) {
-    auto as_doubles = [](const std::vector<std::uint32_t>& v) {
-      std::vector<double> d;
-      for (auto x : v) d.push_back(x == UINT32_MAX ? -1.0 : double(x));
-      return d;
-    };
-    std::vector<double> spans;
-    for (auto l : clusters.labels()) {
-      const auto& c = clusters.components()[l];
-      spans.push_back(c.spans_x || c.spans_y ? 1.0 : 0.0);
-    }
-    Json last;
-    last.number("strain", s.to_strain).array("cluster", as_doubles(clusters.labels())).array("cluster_spans", spans);
-    if (regions) last.array("void", as_doubles(regions->labels()));
-    out.object("last_frame", last);
-  }
-  return out;
-}
 
 void print_clusters(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,
                     const VoidRegions* regions) {
@@ -239,38 +175,7 @@ int profile(int argc, char** argv) {
   if (flow.frames() == 0) throw InputError(reader->source() + ": no frame at strain >= " + show(start));
   flow.finish();
   if (vm.count("json")) {
-    std::vector<double> from, to, lambda, loosest;
-    for (const auto& w : flow.windows()) {
-      from.push_back(w.from_strain);
-      to.push_back(w.to_strain);
-      lambda.push_back(w.localisation);
-      loosest.push_back(w.loosest_ratio);
-    }
-    std::cout << Json()
-                     .text("source", reader->source())
-                     .integer("frames", static_cast<long long>(flow.frames()))
-                     .number("from_strain", start)
-                     .number("shear_rate", rate)
-                     .integer("bins", static_cast<long long>(flow.bins()))
-                     .array("s", flow.centres())
-                     .array("v_x", flow.velocity())
-                     .array("solid_fraction", flow.solid_fraction())
-                     .array("sigma_xy", flow.shear_stress())
-                     .array("sigma_yy", flow.normal_stress())
-                     .array("local_shear_rate", flow.shear_rate())
-                     .object("windows", Json()
-                                            .array("from_strain", from)
-                                            .array("to_strain", to)
-                                            .array("localisation", lambda)
-                                            .array("loosest_ratio", loosest))
-                     .number("localisation", flow.localisation())
-                     .number("loosest_ratio", flow.loosest_ratio())
-                     .number("banded_fraction", flow.banded_fraction())
-                     .number("fractured_fraction", flow.fractured_fraction())
-                     .text("state", flow.state())
-                     .text("verdict", flow.verdict())
-                     .str()
-              << "\n";
+    std::cout << profile_json(reader->source(), flow, start, rate).str() << "\n";
     return exit_ok;
   }
   std::cout << "# " << reader->source() << ": " << flow.frames() << " frames, " << flow.bins()
