@@ -52,6 +52,7 @@ add_library(gs_lib STATIC
   lib/cli.cpp
   lib/run_parameters.cpp
   lib/run.cpp
+  lib/text_file.cpp
 )
 target_include_directories(gs_lib PUBLIC lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(gs_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

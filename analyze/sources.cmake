@@ -34,6 +34,7 @@ add_library(gs_commands STATIC
   analyze/commands/analysis_commands.cpp
   analyze/commands/structure_commands.cpp
   analyze/commands/network_commands.cpp
+  analyze/commands/all_commands.cpp
 )
 target_include_directories(gs_commands PUBLIC analyze/commands)
 target_link_libraries(gs_commands PUBLIC gs_analyses gs_formats Boost::program_options nlohmann_json::nlohmann_json)

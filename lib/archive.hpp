@@ -99,6 +99,8 @@ class ArchiveReader final : public TrajectoryReader {
   std::size_t grain_count() const { return m_grains; }
   Frame read_frame(std::size_t index) const;
   const std::vector<Observables>& observables() const { return m_observables; }
+  /// The strain of every frame, read at open.
+  const std::vector<double>& frame_strains() const { return m_strain; }
 
  private:
   /// A dataset opened once, with what the chunk check needs of it.

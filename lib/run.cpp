@@ -42,6 +42,14 @@ Frame Run::frame(std::size_t index) const {
   return m_archive->read_frame(index);
 }
 
+std::optional<Frame> Run::first_frame_from(double strain) const {
+  if (!m_archive) throw InputError(source() + ": a stream has no random access to its frames");
+  const auto& strains = m_archive->frame_strains();
+  for (std::size_t k = 0; k < strains.size(); ++k)
+    if (strains[k] >= strain) return m_archive->read_frame(k);
+  return std::nullopt;
+}
+
 std::vector<Observables> Run::all_observables() {
   if (m_archive) return m_archive->observables();
   while (auto record = m_reader->next())

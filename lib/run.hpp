@@ -50,6 +50,9 @@ class Run {
   std::size_t frame_count() const;
   /// Frame `index` of an archive; InputError for a stream or an index past the end.
   Frame frame(std::size_t index) const;
+  /// The first frame of an archive at `strain` or later, by its index (no frame decoded); none
+  /// when every frame is earlier. InputError for a stream.
+  std::optional<Frame> first_frame_from(double strain) const;
 
   /// Every observable sample of the run: an archive's from its index, a stream's by reading it
   /// to the end (frames skipped). What was damaged in the tail is problem().

@@ -120,3 +120,7 @@ if(GS_PYTHON)
   set_tests_properties(python.api PROPERTIES LABELS integration TIMEOUT 300
                        ENVIRONMENT "GS_BUILD=${PROJECT_BINARY_DIR};GRANSHEAR_BUILD=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python;OMP_WAIT_POLICY=PASSIVE")
 endif()
+
+# gs-analyze all: its reports the bytes of the commands' (one read per run).
+add_test(NAME integration.all COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/all_test.sh $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
+set_tests_properties(integration.all PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -30,6 +30,7 @@ constexpr Command commands[] = {
     {"clusters", gs::analyze::clusters, "clusters of the contact network and voids, percolation, lifetimes"},
     {"profile", gs::analyze::profile, "profiles across the cell and the flow state (homogeneous, band, fracture)"},
     {"network", gs::analyze::network, "the contact network behind the stress: stress parts, anisotropies, forces, friction, g(r)"},
+    {"all", gs::analyze::all, "every per-run analysis of a campaign in one read of the run"},
 };
 
 void usage(std::ostream& out) {

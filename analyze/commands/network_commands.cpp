@@ -23,29 +23,6 @@ namespace gs::analyze {
 
 namespace {
 
-/// The friction limit of a run: the options where given, else its /parameters.
-FrictionLimit friction_limit(const Parameters& p, const po::variables_map& vm, std::string& basis) {
-  FrictionLimit limit;
-  limit.friction = vm.count("friction") ? vm["friction"].as<double>() : numeric_parameter(p, key_of(&SimParameters::friction), NAN);
-  limit.stiffness = vm.count("stiffness") ? vm["stiffness"].as<double>() : numeric_parameter(p, key_of(&SimParameters::stiffness), NAN);
-  std::string law = vm.count("coulomb-limit") ? vm["coulomb-limit"].as<std::string>() : "";
-  if (law.empty()) {
-    const auto it = p.find(std::string(key_of(&SimParameters::coulomb_limit)));
-    law = it != p.end() ? it->second : "elastic";
-  }
-  if (law != "elastic" && law != "total")
-    throw UsageError("--coulomb-limit must be elastic or total; got '" + law + "'");
-  limit.total = law == "total";
-  for (const char* flag : {"friction", "stiffness"})
-    if (vm.count(flag) && !(vm[flag].as<double>() > 0 && std::isfinite(vm[flag].as<double>())))
-      throw UsageError(std::string("--") + flag + " must be > 0 and finite; got " + show(vm[flag].as<double>()));
-  basis = limit.known() ? "mu = " + brief(limit.friction) + ", " + law + " limit" +
-                              (limit.total ? "" : ", k_n/P = " + brief(limit.stiffness))
-                        : "unknown (no friction or stiffness in the run's parameters: pass --friction, "
-                          "--stiffness, --coulomb-limit)";
-  return limit;
-}
-
 void print_network(const NetworkRun& run, const NetworkAnalysis::Summary& s) {
   auto pm = [](const Estimate& e) {
     std::ostringstream t;
@@ -155,7 +132,12 @@ int network(int argc, char** argv) {
       throw InputError(reader->source() + ": its parameters give no inertial_number; pass --shear-rate");
   }
   std::string limit_basis;
-  FrictionLimit limit = friction_limit(reader->parameters(), vm, limit_basis);
+  auto given = [&](const char* flag) {
+    return vm.count(flag) ? std::optional<double>(vm[flag].as<double>()) : std::nullopt;
+  };
+  FrictionLimit limit = friction_limit(reader->parameters(), given("friction"), given("stiffness"),
+                                       vm.count("coulomb-limit") ? vm["coulomb-limit"].as<std::string>() : "",
+                                       limit_basis);
   const bool normal_only = tangential_forces_absent(reader->parameters());
   if (normal_only) {
     limit = FrictionLimit{};

@@ -27,8 +27,7 @@ AnalysisStart analysis_start(const std::string& input, bool given, double strain
   }
 }
 
-Rheology measure_rheology(const std::string& path, bool profile) {
-  Run run(path);
+Rheology observed_rheology(Run& run) {
   if (run.tangential_force_absent())
     throw InputError(run.source() + ": imported with the normal contact force only "
                      "(import_tangential_force = absent): sigma_xy and mu* need the tangential force too; "
@@ -53,6 +52,12 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     r.steady = false;
     r.verdict = "ended early (" + run.problem() + "); " + r.verdict + " over the samples before";
   }
+  return r;
+}
+
+Rheology measure_rheology(const std::string& path, bool profile) {
+  Run run(path);
+  Rheology r = observed_rheology(run);
   const double rate = run.shear_rate();
   if (profile && path == "-") {
     r.flow_verdict = "unknown: a stream on stdin cannot be read again for the profile";
@@ -68,6 +73,28 @@ Rheology measure_rheology(const std::string& path, bool profile) {
     }
   }
   return r;
+}
+
+FrictionLimit friction_limit(const Parameters& p, std::optional<double> friction, std::optional<double> stiffness,
+                             std::string law, std::string& basis) {
+  FrictionLimit limit;
+  limit.friction = friction ? *friction : numeric_parameter(p, key_of(&SimParameters::friction), NAN);
+  limit.stiffness = stiffness ? *stiffness : numeric_parameter(p, key_of(&SimParameters::stiffness), NAN);
+  if (law.empty()) {
+    const auto it = p.find(std::string(key_of(&SimParameters::coulomb_limit)));
+    law = it != p.end() ? it->second : "elastic";
+  }
+  if (law != "elastic" && law != "total")
+    throw UsageError("--coulomb-limit must be elastic or total; got '" + law + "'");
+  limit.total = law == "total";
+  for (const auto& [flag, value] : {std::pair{"friction", friction}, std::pair{"stiffness", stiffness}})
+    if (value && !(*value > 0 && std::isfinite(*value)))
+      throw UsageError(std::string("--") + flag + " must be > 0 and finite; got " + show(*value));
+  basis = limit.known() ? "mu = " + brief(limit.friction) + ", " + law + " limit" +
+                              (limit.total ? "" : ", k_n/P = " + brief(limit.stiffness))
+                        : "unknown (no friction or stiffness in the run's parameters: pass --friction, "
+                          "--stiffness, --coulomb-limit)";
+  return limit;
 }
 
 }  // namespace gs::analyze

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 
+#include "network.hpp"
 #include "rheology.hpp"
+#include "run.hpp"
 
 namespace gs::analyze {
 
@@ -13,6 +16,11 @@ namespace gs::analyze {
 /// state on, for the flow state (a second reading: not for a stream on stdin, "-", whose
 /// state stays "unknown"). Throws InputError for fewer than 16 samples.
 Rheology measure_rheology(const std::string& path, bool profile = true);
+
+/// The rheology of an opened run from its observables alone (an archive's from its index, a
+/// stream's by reading it through): its flow state stays "unknown". Throws InputError as
+/// measure_rheology does.
+Rheology observed_rheology(Run& run);
 
 /// Where an analysis of a run's frames starts, and why: `--from-strain` when given; else the
 /// steady state that `rheology` detects; else (a stream on stdin, which cannot be read twice; a
@@ -22,5 +30,12 @@ struct AnalysisStart {
   std::string basis;
 };
 AnalysisStart analysis_start(const std::string& input, bool given, double strain);
+
+/// The friction law of a run's mobilisation (NetworkAnalysis): the values given (the network
+/// command's --friction, --stiffness, --coulomb-limit; empty law: not given), else its
+/// /parameters; `basis` says which, for the reports. Throws UsageError for a given value out of
+/// range.
+FrictionLimit friction_limit(const Parameters& p, std::optional<double> friction, std::optional<double> stiffness,
+                             std::string law, std::string& basis);
 
 }  // namespace gs::analyze
