@@ -156,7 +156,7 @@ void ArchiveWriter::create_series(Series series) {
                             : d.series == Series::frame || d.series == Series::contact;
     if (!wanted || (d.optional && !m_has_field)) continue;
     const std::string path(d.path);
-    auto dims = resolve_shape(d.shape, 0, m_radius.size(), 0, 0);
+    auto dims = resolve_shape(d.shape, 0, m_fixed.radius.size(), 0, 0);
     dims[0] = 0;
     Extendible set;
     set.inner.assign(dims.begin() + 1, dims.end());
@@ -247,13 +247,13 @@ void ArchiveWriter::write(const Frame& frame) {
   if (!m_file) throw InputError("write to closed archive " + m_path);
   const hid_t f = m_file.get();
   if (!m_has_frames) {
-    m_radius = frame.radius;
-    m_mass = frame.mass;
-    m_id = frame.id;
+    for (const FrameArray& a : frame_arrays)
+      if (a.fixed) visit_arrays(m_fixed, frame, a, [](auto& kept, const auto& given) { kept = given; });
     m_has_field = !frame.local_solid_fraction.empty();
     create_series(Series::frame);
-    for (const auto& d : schema::datasets) {
-      if (d.series != Series::fixed) continue;
+    for (const FrameArray& a : frame_arrays) {
+      if (!a.fixed) continue;
+      const schema::Dataset& d = schema::find(a.dataset);
       const hsize_t n = frame.size();
       const std::string path(d.path);
       h5::Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, path + ": no dataspace");
@@ -266,9 +266,7 @@ void ArchiveWriter::write(const Frame& frame) {
       h5::Handle set(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(), H5P_DEFAULT,
                                 dcpl.get(), H5P_DEFAULT),
                      H5Dclose, m_temp + ": cannot create dataset " + path);
-      const void* data = d.path.ends_with("radius") ? static_cast<const void*>(m_radius.data())
-                         : d.path.ends_with("mass") ? static_cast<const void*>(m_mass.data())
-                                                    : static_cast<const void*>(m_id.data());
+      const void* data = visit_array(m_fixed, a, [](const auto& v) { return static_cast<const void*>(v.data()); });
       if (n > 0)
         h5::check(H5Dwrite(set.get(), memory_type(d.type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
                   m_temp + ": cannot write " + path);
@@ -284,32 +282,36 @@ void ArchiveWriter::write(const Frame& frame) {
   } else if (m_has_field != !frame.local_solid_fraction.empty()) {
     throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
                      (m_has_field ? " lacks" : " adds") + " the local solid fraction of the first frame");
-  } else if (frame.radius != m_radius || frame.mass != m_mass || frame.id != m_id) {
-    throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
-                     " changes grain radii, masses or ids, which the archive stores once");
+  } else {
+    for (const FrameArray& a : frame_arrays)
+      if (a.fixed && !visit_arrays(m_fixed, frame, a, [](const auto& kept, const auto& given) { return kept == given; }))
+        throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
+                         " changes grain radii, masses or ids, which the archive stores once");
   }
   const double edges[4] = {frame.box.length(), 0.0, frame.box.offset(), frame.box.height()};
   const double offset = frame.box.offset();
   append("/particles/disks/position/step", &frame.step, 1);
   append("/particles/disks/position/time", &frame.time, 1);
-  append("/particles/disks/position/value", frame.position.data(), 1);
-  append("/particles/disks/velocity/value", frame.velocity.data(), 1);
-  append("/particles/disks/angular_velocity/value", frame.angular_velocity.data(), 1);
   append("/particles/disks/box/edges/value", edges, 1);
   append("/particles/disks/box/lees_edwards_offset/value", &offset, 1);
   append("/particles/disks/box/strain/value", &frame.strain, 1);
-  if (m_has_field)
-    append("/particles/disks/local_solid_fraction/value", frame.local_solid_fraction.data(), 1);
+  // The arrays, walking frame_arrays: a grain's array is one row of its series, a contact's
+  // one row per contact; /contacts/pair holds the columns i and j side by side.
   const ContactList& c = frame.contacts;
   std::vector<std::uint32_t> pairs(2 * c.size());
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    pairs[2 * k] = c.i[k];
-    pairs[2 * k + 1] = c.j[k];
+  for (const FrameArray& a : frame_arrays) {
+    if (a.fixed || (a.optional && !m_has_field)) continue;
+    visit_array(frame, a, [&](const auto& v) {
+      if constexpr (std::is_same_v<typename std::decay_t<decltype(v)>::value_type, std::uint32_t>) {
+        if (a.column >= 0) {
+          for (std::size_t k = 0; k < v.size(); ++k) pairs[2 * k + a.column] = v[k];
+          if (a.column == 1) append(a.dataset, pairs.data(), c.size());
+          return;
+        }
+      }
+      append(a.dataset, v.data(), a.per_contact() ? c.size() : 1);
+    });
   }
-  append("/contacts/pair", pairs.data(), c.size());
-  append("/contacts/normal_force", c.normal_force.data(), c.size());
-  append("/contacts/tangential_force", c.tangential_force.data(), c.size());
-  append("/contacts/overlap", c.overlap.data(), c.size());
   m_contact_rows += static_cast<std::int64_t>(c.size());
   append("/contacts/offset", &m_contact_rows, 1);
 }

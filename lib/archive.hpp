@@ -76,8 +76,7 @@ class ArchiveWriter final : public TrajectoryWriter {
   ArchiveLayout m_layout;
   h5::Handle m_file;
   std::map<std::string_view, Extendible> m_sets;
-  std::vector<double> m_radius, m_mass;
-  std::vector<std::int64_t> m_id;
+  Frame m_fixed;  ///< the arrays an archive stores once (FrameArray::fixed), from the first frame
   std::int64_t m_contact_rows = 0;
   bool m_has_frames = false;
   bool m_has_observables = false;
@@ -128,8 +127,7 @@ class ArchiveReader final : public TrajectoryReader {
   /// The frames' boxes (edges, 4 a frame), offsets and strains, read at open.
   std::vector<double> m_edges, m_box_offset, m_strain;
   std::vector<std::int64_t> m_offset;
-  std::vector<double> m_radius, m_mass;
-  std::vector<std::int64_t> m_id;
+  Frame m_fixed;  ///< the arrays stored once (FrameArray::fixed), read at open
   std::vector<Observables> m_observables;
   bool m_has_field = false;
   std::size_t m_next_frame = 0;

@@ -169,9 +169,8 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     read_all("/particles/disks/box/lees_edwards_offset/value", m_box_offset, frames);
     read_all("/particles/disks/box/strain/value", m_strain, frames);
     read_all("/contacts/offset", m_offset, frames + 1);
-    read_all("/particles/disks/radius", m_radius, grains);
-    read_all("/particles/disks/mass", m_mass, grains);
-    read_all("/particles/disks/id", m_id, grains);
+    for (const FrameArray& a : frame_arrays)
+      if (a.fixed) visit_array(m_fixed, a, [&](auto& v) { read_all(a.dataset, v, grains); });
     for (std::size_t k = 0; k < frames; ++k)
       if (!(m_offset[k] <= m_offset[k + 1]) || m_offset[k + 1] > static_cast<std::int64_t>(contacts))
         throw InputError(path + ": dataset /contacts/offset is not non-decreasing within [0, " +
@@ -223,36 +222,38 @@ Frame ArchiveReader::read_frame(std::size_t index) const {
   } catch (const UsageError& e) {
     throw InputError(at + "/particles/disks/box/edges/value: " + e.what());
   }
+  // The arrays, walking frame_arrays: a grain's array is row `index` of its series, a
+  // contact's the frame's rows of the contact series; /contacts/pair holds i and j side by side.
   const std::size_t n = m_grains;
-  frame.position.resize(n);
-  frame.velocity.resize(n);
-  frame.angular_velocity.resize(n);
-  read("/particles/disks/position/value", index, 1, frame.position.data());
-  read("/particles/disks/velocity/value", index, 1, frame.velocity.data());
-  read("/particles/disks/angular_velocity/value", index, 1, frame.angular_velocity.data());
-  if (m_has_field) {
-    frame.local_solid_fraction.resize(n);
-    read("/particles/disks/local_solid_fraction/value", index, 1, frame.local_solid_fraction.data());
-  }
-  frame.radius = m_radius;
-  frame.mass = m_mass;
-  frame.id = m_id;
   const auto start = static_cast<hsize_t>(m_offset[index]);
   const auto count = static_cast<hsize_t>(m_offset[index + 1] - m_offset[index]);
-  std::vector<std::uint32_t> pairs(2 * count);
-  ContactList& c = frame.contacts;
-  c.normal_force.resize(count);
-  c.tangential_force.resize(count);
-  c.overlap.resize(count);
-  read("/contacts/pair", start, count, pairs.data());
-  read("/contacts/normal_force", start, count, c.normal_force.data());
-  read("/contacts/tangential_force", start, count, c.tangential_force.data());
-  read("/contacts/overlap", start, count, c.overlap.data());
-  c.i.resize(count);
-  c.j.resize(count);
-  for (std::size_t k = 0; k < count; ++k) {
-    c.i[k] = pairs[2 * k];
-    c.j[k] = pairs[2 * k + 1];
+  std::vector<std::uint32_t> pairs;
+  for (const FrameArray& a : frame_arrays) {
+    if (a.fixed) {
+      visit_arrays(frame, m_fixed, a, [](auto& v, const auto& kept) { v = kept; });
+      continue;
+    }
+    if (a.optional && !m_has_field) continue;
+    visit_array(frame, a, [&](auto& v) {
+      if constexpr (std::is_same_v<typename std::decay_t<decltype(v)>::value_type, std::uint32_t>) {
+        if (a.column >= 0) {
+          if (pairs.empty() && count > 0) {
+            pairs.resize(2 * count);
+            read(a.dataset, start, count, pairs.data());
+          }
+          v.resize(count);
+          for (std::size_t k = 0; k < count; ++k) v[k] = pairs[2 * k + a.column];
+          return;
+        }
+      }
+      if (a.per_contact()) {
+        v.resize(count);
+        read(a.dataset, start, count, v.data());
+      } else {
+        v.resize(n);
+        read(a.dataset, index, 1, v.data());
+      }
+    });
   }
   return frame;
 }

@@ -1,9 +1,13 @@
 // Frame, ContactList and Observables: the data that travels between gs-sim and gs-analyze.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "box.hpp"
@@ -53,6 +57,76 @@ struct Frame {
   void validate() const;
   bool operator==(const Frame&) const = default;
 };
+
+/// The class of a pointer to member (Frame or ContactList).
+template <class M>
+struct MemberOwner;
+template <class T, class C>
+struct MemberOwner<T C::*> {
+  using type = C;
+};
+
+/// The arrays of a Frame, each once (the one list of a frame's fields): its member, whether it
+/// has a row per grain or per contact, and where an archive keeps it (schema.hpp; `column` 0 or
+/// 1 of /contacts/pair, −1 for a whole dataset). The stream codec writes them in this order and
+/// the archive writer and reader walk them (docs/trajectory-format.md); a new array of a frame
+/// is a new row here and in the schema.
+struct FrameArray {
+  using Member = std::variant<std::vector<Vec2> Frame::*, std::vector<double> Frame::*,
+                              std::vector<std::int64_t> Frame::*, std::vector<std::uint32_t> ContactList::*,
+                              std::vector<double> ContactList::*>;
+  std::string_view dataset;
+  int column;
+  Member member;
+  bool fixed;     ///< the same in every frame of a run: an archive stores it once ([N])
+  bool optional;  ///< empty, or a row per grain (ν_i of a tessellated run)
+  bool per_contact() const { return member.index() >= 3; }
+};
+
+// clang-format off
+inline constexpr std::array<FrameArray, 12> frame_arrays{{
+  {"/particles/disks/position/value",         -1, &Frame::position,         false, false},
+  {"/particles/disks/velocity/value",         -1, &Frame::velocity,         false, false},
+  {"/particles/disks/angular_velocity/value", -1, &Frame::angular_velocity, false, false},
+  {"/particles/disks/radius",                 -1, &Frame::radius,           true,  false},
+  {"/particles/disks/mass",                   -1, &Frame::mass,             true,  false},
+  {"/particles/disks/id",                     -1, &Frame::id,               true,  false},
+  {"/contacts/pair",                           0, &ContactList::i,          false, false},
+  {"/contacts/pair",                           1, &ContactList::j,          false, false},
+  {"/contacts/normal_force",                  -1, &ContactList::normal_force,     false, false},
+  {"/contacts/tangential_force",              -1, &ContactList::tangential_force, false, false},
+  {"/contacts/overlap",                       -1, &ContactList::overlap,          false, false},
+  {"/particles/disks/local_solid_fraction/value", -1, &Frame::local_solid_fraction, false, true},
+}};
+// clang-format on
+
+/// Calls visit(vector) with the frame's array of a row (a std::vector<T>&, T its element).
+template <class F, class Visit>
+decltype(auto) visit_array(F& frame, const FrameArray& array, Visit&& visit) {
+  return std::visit(
+      [&](auto member) -> decltype(auto) {
+        using Owner = typename MemberOwner<decltype(member)>::type;
+        if constexpr (std::is_same_v<Owner, ContactList>)
+          return visit(frame.contacts.*member);
+        else
+          return visit(frame.*member);
+      },
+      array.member);
+}
+
+/// Calls visit(array of a, array of b) with the same row's array of two frames.
+template <class A, class B, class Visit>
+decltype(auto) visit_arrays(A& a, B& b, const FrameArray& array, Visit&& visit) {
+  return std::visit(
+      [&](auto member) -> decltype(auto) {
+        using Owner = typename MemberOwner<decltype(member)>::type;
+        if constexpr (std::is_same_v<Owner, ContactList>)
+          return visit(a.contacts.*member, b.contacts.*member);
+        else
+          return visit(a.*member, b.*member);
+      },
+      array.member);
+}
 
 /// Instantaneous observables (docs/notation.md): σ (row-major xx, xy, yx, yy), P = σ_yy, ν, H, γ, z, E_k.
 struct Observables {

@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "bytes.hpp"
 #include "error.hpp"
 
 static_assert(std::endian::native == std::endian::little,
@@ -21,99 +22,35 @@ namespace gs {
 
 namespace {
 
-
-/// Appends plain values to a byte buffer.
-class Out {
- public:
-  explicit Out(std::vector<unsigned char>& buffer) : m_buffer(buffer) { m_buffer.clear(); }
-  template <class T>
-  void put(const T& value) {
-    put_array(&value, 1);
-  }
-  template <class T>
-  void put_array(const T* data, std::size_t n) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(data);
-    m_buffer.insert(m_buffer.end(), bytes, bytes + n * sizeof(T));
-  }
-  void put_string(const std::string& s) {
-    put(static_cast<std::uint32_t>(s.size()));
-    put_array(s.data(), s.size());
-  }
-
- private:
-  std::vector<unsigned char>& m_buffer;
-};
-
-/// Reads plain values from a payload, throwing if the payload is shorter than its fields say.
-class In {
- public:
-  In(const std::vector<unsigned char>& buffer, const char* what) : m_buffer(buffer), m_what(what) {}
-  template <class T>
-  T get() {
-    T value;
-    get_array(&value, 1);
-    return value;
-  }
-  template <class T>
-  void get_array(T* data, std::size_t n) {
-    const std::size_t bytes = n * sizeof(T);
-    if (n > m_buffer.size() || bytes > m_buffer.size() - m_pos)
-      throw InputError(std::string(m_what) + " record is shorter than its fields");
-    if (bytes == 0) return;  // an empty array may have no storage: memcpy needs valid pointers
-    std::memcpy(data, m_buffer.data() + m_pos, bytes);
-    m_pos += bytes;
-  }
-  template <class T>
-  void get_vector(std::vector<T>& v, std::uint64_t n) {
-    if (n > m_buffer.size()) throw InputError(std::string(m_what) + " record has a bad count");
-    v.resize(n);
-    get_array(v.data(), n);
-  }
-  std::string get_string() {
-    const auto n = get<std::uint32_t>();
-    std::string s(n > m_buffer.size() ? 0 : n, '\0');
-    if (n > m_buffer.size()) throw InputError(std::string(m_what) + " record has a bad string");
-    get_array(s.data(), n);
-    return s;
-  }
-  bool finished() const { return m_pos == m_buffer.size(); }
-
- private:
-  const std::vector<unsigned char>& m_buffer;
-  const char* m_what;
-  std::size_t m_pos = 0;
-};
-
+// A frame record: its clock and cell, then its arrays in the order of frame_arrays (frame.hpp),
+// each count written before the arrays it counts: N before the grains' arrays, C before the
+// contacts', and an optional array's own count (0 or N) before it.
 void encode(const Frame& f, std::vector<unsigned char>& buffer) {
-  Out out(buffer);
+  buffer.clear();
+  ByteWriter out(buffer);
   out.put(f.step);
   out.put(f.time);
   out.put(f.strain);
   out.put(f.box.length());
   out.put(f.box.height());
   out.put(f.box.offset());
-  const std::uint64_t n = f.size();
+  const std::uint64_t n = f.size(), c = f.contacts.size();
   out.put(n);
-  out.put_array(f.position.data(), n);
-  out.put_array(f.velocity.data(), n);
-  out.put_array(f.angular_velocity.data(), n);
-  out.put_array(f.radius.data(), n);
-  out.put_array(f.mass.data(), n);
-  out.put_array(f.id.data(), n);
-  const std::uint64_t c = f.contacts.size();
-  out.put(c);
-  out.put_array(f.contacts.i.data(), c);
-  out.put_array(f.contacts.j.data(), c);
-  out.put_array(f.contacts.normal_force.data(), c);
-  out.put_array(f.contacts.tangential_force.data(), c);
-  out.put_array(f.contacts.overlap.data(), c);
-  const std::uint64_t fields = f.local_solid_fraction.size();
-  out.put(fields);
-  out.put_array(f.local_solid_fraction.data(), fields);
+  bool contacts_counted = false;
+  for (const FrameArray& a : frame_arrays) {
+    if (a.per_contact() && !contacts_counted) {
+      out.put(c);
+      contacts_counted = true;
+    }
+    visit_array(f, a, [&](const auto& v) {
+      if (a.optional) out.put(static_cast<std::uint64_t>(v.size()));
+      out.put_array(v.data(), v.size());
+    });
+  }
 }
 
 Frame decode_frame(const std::vector<unsigned char>& buffer) {
-  In in(buffer, "frame");
+  ByteReader in(buffer, "frame record");
   Frame f;
   f.step = in.get<std::int64_t>();
   f.time = in.get<double>();
@@ -127,27 +64,27 @@ Frame decode_frame(const std::vector<unsigned char>& buffer) {
     throw InputError(std::string("frame at step ") + std::to_string(f.step) + ": " + e.what());
   }
   const auto n = in.get<std::uint64_t>();
-  in.get_vector(f.position, n);
-  in.get_vector(f.velocity, n);
-  in.get_vector(f.angular_velocity, n);
-  in.get_vector(f.radius, n);
-  in.get_vector(f.mass, n);
-  in.get_vector(f.id, n);
-  const auto c = in.get<std::uint64_t>();
-  in.get_vector(f.contacts.i, c);
-  in.get_vector(f.contacts.j, c);
-  in.get_vector(f.contacts.normal_force, c);
-  in.get_vector(f.contacts.tangential_force, c);
-  in.get_vector(f.contacts.overlap, c);
-  const auto fields = in.get<std::uint64_t>();
-  if (fields != 0 && fields != n) throw InputError("frame record has a local solid fraction of bad length");
-  in.get_vector(f.local_solid_fraction, fields);
+  std::uint64_t c = 0;
+  bool contacts_counted = false;
+  for (const FrameArray& a : frame_arrays) {
+    if (a.per_contact() && !contacts_counted) {
+      c = in.get<std::uint64_t>();
+      contacts_counted = true;
+    }
+    std::uint64_t count = a.per_contact() ? c : n;
+    if (a.optional) {
+      count = in.get<std::uint64_t>();
+      if (count != 0 && count != n) throw InputError("frame record has a local solid fraction of bad length");
+    }
+    visit_array(f, a, [&](auto& v) { in.get_vector(v, count); });
+  }
   if (!in.finished()) throw InputError("frame record is longer than its fields");
   return f;
 }
 
 void encode(const Observables& o, std::vector<unsigned char>& buffer) {
-  Out out(buffer);
+  buffer.clear();
+  ByteWriter out(buffer);
   out.put(o.step);
   out.put(o.time);
   out.put(o.strain);
@@ -160,7 +97,7 @@ void encode(const Observables& o, std::vector<unsigned char>& buffer) {
 }
 
 Observables decode_observables(const std::vector<unsigned char>& buffer) {
-  In in(buffer, "observables");
+  ByteReader in(buffer, "observables record");
   Observables o;
   o.step = in.get<std::int64_t>();
   o.time = in.get<double>();
@@ -227,11 +164,12 @@ void StreamWriter::start(const std::string& path, const Parameters& parameters, 
       std::fwrite(version, sizeof version, 1, m_file) != 1)
     throw InputError("cannot write to " + m_path + ": " + system_error());
   m_bytes = sizeof stream_magic + sizeof version;
-  Out out(m_buffer);
+  m_buffer.clear();
+  ByteWriter out(m_buffer);
   out.put(static_cast<std::uint64_t>(parameters.size()));
   for (const auto& [key, value] : parameters) {
-    out.put_string(key);
-    out.put_string(value);
+    out.put_string<std::uint32_t>(key);
+    out.put_string<std::uint32_t>(value);
   }
   put_record(RecordTag::parameters, m_buffer);
 }
@@ -276,7 +214,8 @@ std::uint64_t StreamWriter::flush() {
 
 void StreamWriter::close() {
   if (!m_file) return;
-  Out out(m_buffer);
+  m_buffer.clear();
+  ByteWriter out(m_buffer);
   out.put(m_records);
   put_record(RecordTag::end, m_buffer);
   const bool ok = m_file == stdout ? std::fflush(m_file) == 0 : std::fclose(m_file) == 0;
@@ -324,11 +263,11 @@ void StreamReader::read_header() {
   if (read_record(tag, m_payload) != Got::record || tag != RecordTag::parameters)
     throw InputError(m_name + ": stream does not start with a parameters record" +
                      (m_problem.empty() ? "" : " (" + m_problem + ")"));
-  In in(m_payload, "parameters");
+  ByteReader in(m_payload, "parameters record");
   const auto count = in.get<std::uint64_t>();
   for (std::uint64_t k = 0; k < count; ++k) {
-    std::string key = in.get_string();
-    m_parameters[key] = in.get_string();
+    std::string key = in.get_string<std::uint32_t>();
+    m_parameters[key] = in.get_string<std::uint32_t>();
   }
 }
 

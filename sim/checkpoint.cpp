@@ -5,10 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
+#include "bytes.hpp"
 #include "error.hpp"
 #include "simulation.hpp"
 #include "stream.hpp"
@@ -24,55 +27,27 @@ namespace {
 // of other versions are refused.
 constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '5'};
 
-/// Little-endian native values and length-prefixed vectors and strings.
+/// The checkpoint's values through the one byte codec (lib/bytes.hpp): host values, and vectors
+/// and strings after their length as a u64.
 class Binary {
  public:
-  Binary(std::iostream& file, const std::string& path) : m_file(file), m_path(path) {}
+  explicit Binary(std::vector<unsigned char>& out) : m_out(ByteWriter(out)) {}
+  Binary(std::span<const unsigned char> in, const std::string& path) : m_in(ByteReader(in, path + ": the checkpoint")) {}
   template <class T>
-  void put(const T& v) { m_file.write(reinterpret_cast<const char*>(&v), sizeof v); }
+  void put(const T& v) { m_out->put(v); }
   template <class T>
-  void put(const std::vector<T>& v) {
-    put(static_cast<std::uint64_t>(v.size()));
-    m_file.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
-  }
-  void put(const std::string& s) {
-    put(static_cast<std::uint64_t>(s.size()));
-    m_file.write(s.data(), static_cast<std::streamsize>(s.size()));
-  }
+  void put(const std::vector<T>& v) { m_out->put_vector<std::uint64_t>(v); }
+  void put(const std::string& s) { m_out->put_string<std::uint64_t>(s); }
   template <class T>
-  void get(T& v) {
-    m_file.read(reinterpret_cast<char*>(&v), sizeof v);
-    if (!m_file) throw InputError(m_path + ": truncated checkpoint");
-  }
+  void get(T& v) { v = m_in->get<T>(); }
   template <class T>
-  void get(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    get(n);
-    if (n > remaining() / sizeof(T)) throw InputError(m_path + ": corrupt checkpoint (an array longer than the file)");
-    v.resize(n);
-    m_file.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-    if (!m_file) throw InputError(m_path + ": truncated checkpoint");
-  }
-  void get(std::string& s) {
-    std::uint64_t n = 0;
-    get(n);
-    if (n > (1u << 20) || n > remaining()) throw InputError(m_path + ": corrupt checkpoint (a text longer than the file)");
-    s.resize(n);
-    m_file.read(s.data(), static_cast<std::streamsize>(n));
-    if (!m_file) throw InputError(m_path + ": truncated checkpoint");
-  }
+  void get(std::vector<T>& v) { m_in->get_vector<std::uint64_t>(v); }
+  void get(std::string& s) { s = m_in->get_string<std::uint64_t>(1u << 20); }
+  bool finished() const { return m_in->finished(); }
 
  private:
-  /// Bytes left to read (what a length read from the file may claim at most).
-  std::uint64_t remaining() {
-    const auto here = m_file.tellg();
-    m_file.seekg(0, std::ios::end);
-    const auto end = m_file.tellg();
-    m_file.seekg(here);
-    return here < 0 || end < here ? 0 : static_cast<std::uint64_t>(end - here);
-  }
-  std::iostream& m_file;
-  const std::string& m_path;
+  std::optional<ByteWriter> m_out;
+  std::optional<ByteReader> m_in;
 };
 
 /// Throws InputError unless the loaded state is one that a run could have written: sizes that
@@ -239,17 +214,15 @@ class CheckpointCodec {
 
 void Simulation::save_checkpoint(const std::string& path, const std::vector<std::int64_t>& extra) const {
   const std::string temp = path + ".tmp";
-  std::stringstream content(std::ios::in | std::ios::out | std::ios::binary);
-  content.write(checkpoint_magic, 8);
-  Binary out(content, temp);
+  std::vector<unsigned char> bytes(checkpoint_magic, checkpoint_magic + 8);
+  Binary out(bytes);
   CheckpointCodec::save(*this, out, extra);
-  const std::string bytes = content.str();
   const std::uint32_t crc = crc32(bytes.data(), bytes.size());
+  ByteWriter(bytes).put(crc);
   {
     std::ofstream file(temp, std::ios::binary | std::ios::trunc);
     if (!file) throw InputError("cannot write checkpoint " + temp + ": " + std::strerror(errno));
-    file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    file.write(reinterpret_cast<const char*>(&crc), sizeof crc);
+    file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     file.close();
     if (!file) {
       const int error = errno;
@@ -277,12 +250,10 @@ Simulation Simulation::load_checkpoint(const std::string& path, std::vector<std:
   bytes.resize(bytes.size() - 4);
   if (crc32(bytes.data(), bytes.size()) != stored)
     throw InputError(path + ": corrupt checkpoint (checksum mismatch)");
-  std::stringstream content(bytes.substr(8), std::ios::in | std::ios::out | std::ios::binary);
-  Binary in(content, path);
+  Binary in(std::span(reinterpret_cast<const unsigned char*>(bytes.data()) + 8, bytes.size() - 8), path);
   try {
     Simulation loaded = CheckpointCodec::load(in, path, extra);
-    if (content.peek() != std::char_traits<char>::eof())
-      throw InputError(path + ": corrupt checkpoint (bytes after its end)");
+    if (!in.finished()) throw InputError(path + ": corrupt checkpoint (bytes after its end)");
     return loaded;
   } catch (const UsageError& e) {  // parameters or a cell that do not make a run
     throw InputError(path + ": corrupt checkpoint (" + e.what() + ")");

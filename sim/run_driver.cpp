@@ -1,5 +1,7 @@
 #include "run_driver.hpp"
 
+#include "observables.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -64,14 +66,15 @@ void write_summary(const std::string& path, const std::string& journal, std::int
   std::vector<Observables> samples;
   while (auto r = reader.next())
     if (auto* o = std::get_if<Observables>(&*r)) samples.push_back(*o);
-  double syy = 0, nu = 0, mu = 0;
+  double syy = 0, nu = 0, shear = 0;
   std::size_t count = 0;
   for (std::size_t k = samples.size() / 2; k < samples.size(); ++k, ++count) {
     syy += samples[k].pressure;
     nu += samples[k].solid_fraction;
-    mu += -samples[k].stress[1] / samples[k].pressure;  // S = −σ_xy (docs/notation.md)
+    shear += -samples[k].stress[1];  // S = −σ_xy (docs/notation.md)
   }
-  if (count) { syy /= double(count); nu /= double(count); mu /= double(count); }
+  if (count) { syy /= double(count); nu /= double(count); shear /= double(count); }
+  const double mu = count ? effective_friction(shear, syy) : 0.0;  // ⟨S⟩/⟨P⟩, as rheology's
   nlohmann::ordered_json j;
   j["steps"] = steps;
   j["wall_seconds"] = seconds;

@@ -1,5 +1,7 @@
 #include "simulation.hpp"
 
+#include "observables.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 namespace gs::sim {
 
 namespace {
-constexpr double pi = std::numbers::pi;
 }  // namespace
 
 Simulation::Simulation(const SimParameters& parameters)
@@ -281,25 +282,18 @@ Observables Simulation::observe() const {
   o.strain = m_strain;
   // Kinetic part recomputed in this order; the contact part is the last force evaluation's.
   const double rate = m_scales.shear_rate, half_height = 0.5 * m_box.height();
-  double kinetic[4] = {0, 0, 0, 0}, grain_area = 0.0, energy = 0.0;
+  GrainSums sums;  // lib/observables.hpp, as an imported frame's
   const Grains& g = m_grains;
-  for (std::size_t k = 0; k < size(); ++k) {
-    const Vec2 dv{g.velocity[k].x - rate * (g.position[k].y - half_height), g.velocity[k].y};
-    const double m = g.mass[k];
-    kinetic[0] += m * dv.x * dv.x; kinetic[1] += m * dv.x * dv.y;
-    kinetic[2] += m * dv.y * dv.x; kinetic[3] += m * dv.y * dv.y;
-    energy += 0.5 * m * norm2(dv);
-    grain_area += pi * g.radius[k] * g.radius[k];
-  }
+  for (std::size_t k = 0; k < size(); ++k) sums.add(g.position[k], g.velocity[k], g.mass[k], g.radius[k], rate, half_height);
   std::size_t contacts = 0;
   for (const Pair& q : m_list.pairs)
     if (q.h > 0) ++contacts;
-  for (int c = 0; c < 4; ++c) o.stress[c] = m_contact_stress[c] + kinetic[c] / m_box.area();
+  for (int c = 0; c < 4; ++c) o.stress[c] = m_contact_stress[c] + sums.kinetic[c] / m_box.area();
   o.pressure = o.stress[3];
-  o.solid_fraction = grain_area / m_box.area();
+  o.solid_fraction = solid_fraction(sums, m_box);
   o.height = m_box.height();
-  o.coordination = 2.0 * static_cast<double>(contacts) / static_cast<double>(size());
-  o.kinetic_energy = energy;
+  o.coordination = coordination(contacts, size());
+  o.kinetic_energy = sums.energy;
   return o;
 }
 

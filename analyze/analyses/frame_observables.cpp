@@ -1,30 +1,18 @@
 #include "frame_observables.hpp"
 
+#include "observables.hpp"
+
 #include <cmath>
 #include <numbers>
 
 namespace gs::analyze {
 
-namespace {
-
-/// δv of grain k about the mean flow.
-Vec2 peculiar_velocity(const Frame& frame, std::size_t k, double shear_rate) {
-  return {frame.velocity[k].x - shear_rate * (frame.position[k].y - 0.5 * frame.box.height()), frame.velocity[k].y};
-}
-
-}  // namespace
-
 std::array<double, 4> kinetic_stress_sum(const Frame& frame, double shear_rate) {
-  std::array<double, 4> sum{0, 0, 0, 0};
-  for (std::size_t k = 0; k < frame.size(); ++k) {
-    const Vec2 dv = peculiar_velocity(frame, k, shear_rate);
-    const double m = frame.mass[k];
-    sum[0] += m * dv.x * dv.x;
-    sum[1] += m * dv.x * dv.y;
-    sum[2] += m * dv.y * dv.x;
-    sum[3] += m * dv.y * dv.y;
-  }
-  return sum;
+  GrainSums sums;
+  const double half_height = 0.5 * frame.box.height();
+  for (std::size_t k = 0; k < frame.size(); ++k)
+    sums.add(frame.position[k], frame.velocity[k], frame.mass[k], frame.radius[k], shear_rate, half_height);
+  return sums.kinetic;
 }
 
 Observables frame_observables(const Frame& frame, double shear_rate) {
@@ -32,12 +20,11 @@ Observables frame_observables(const Frame& frame, double shear_rate) {
   o.step = frame.step;
   o.time = frame.time;
   o.strain = frame.strain;
-  std::array<double, 4> sum = kinetic_stress_sum(frame, shear_rate);
-  double grain_area = 0.0, energy = 0.0;
-  for (std::size_t k = 0; k < frame.size(); ++k) {
-    energy += 0.5 * frame.mass[k] * norm2(peculiar_velocity(frame, k, shear_rate));
-    grain_area += std::numbers::pi * frame.radius[k] * frame.radius[k];
-  }
+  GrainSums grains;  // lib/observables.hpp, as gs-sim's samples
+  const double half_height = 0.5 * frame.box.height();
+  for (std::size_t k = 0; k < frame.size(); ++k)
+    grains.add(frame.position[k], frame.velocity[k], frame.mass[k], frame.radius[k], shear_rate, half_height);
+  std::array<double, 4> sum = grains.kinetic;
   const ContactList& c = frame.contacts;
   for (std::size_t k = 0; k < c.size(); ++k) {
     const Vec2 r = frame.box.minimum_image(frame.position[c.j[k]] - frame.position[c.i[k]]);
@@ -51,10 +38,10 @@ Observables frame_observables(const Frame& frame, double shear_rate) {
   const double area = frame.box.area();
   for (int k = 0; k < 4; ++k) o.stress[k] = sum[k] / area;
   o.pressure = o.stress[3];
-  o.solid_fraction = grain_area / area;
+  o.solid_fraction = solid_fraction(grains, frame.box);
   o.height = frame.box.height();
-  o.coordination = frame.size() ? 2.0 * static_cast<double>(c.size()) / static_cast<double>(frame.size()) : 0.0;
-  o.kinetic_energy = energy;
+  o.coordination = coordination(c.size(), frame.size());
+  o.kinetic_energy = grains.energy;
   return o;
 }
 

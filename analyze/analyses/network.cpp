@@ -1,5 +1,7 @@
 #include "network.hpp"
 
+#include "observables.hpp"
+
 #include <algorithm>
 #include <numbers>
 
@@ -98,7 +100,7 @@ struct Totals {
     frames += sign * t.frames;
   }
   double pressure() const { return kinetic[3] + contact[3]; }
-  double mu() const { return -(kinetic[1] + contact[1]) / pressure(); }
+  double mu() const { return effective_friction(-(kinetic[1] + contact[1]), pressure()); }
   /// The anisotropies of the summed tensors: c, n, t, l.
   std::array<Anisotropy, 4> anisotropies() const {
     const Anisotropy c = deviator(fabric, contacts), n = deviator(normal, normal_force);

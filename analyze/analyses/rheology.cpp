@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "error.hpp"
+#include "observables.hpp"
 
 namespace gs::analyze {
 
@@ -54,7 +55,7 @@ Rheology steady_rheology(const std::vector<Observables>& o, double inertial_numb
   r.shear_stress = block_average(ss);
   // μ* = ⟨S⟩/⟨P⟩, a ratio of means: the mean of S/P is biased where P fluctuates. Its error
   // comes from blocking the linearised series S − μ* P (delta method).
-  const double mu = r.shear_stress.mean / r.pressure.mean;
+  const double mu = effective_friction(r.shear_stress.mean, r.pressure.mean);
   for (std::size_t k = 0; k < ss.size(); ++k) sm.push_back((ss[k] - mu * sp[k]) / r.pressure.mean);
   r.friction = block_average(sm);
   r.friction.mean = mu;
