@@ -155,7 +155,8 @@ int tessellate(int argc, char** argv) {
                          "fraction nu_i; hidden grains counted; sum of areas checked against L H.",
              options, positional, vm))
     return exit_ok;
-  auto reader = open_reader(input);
+  Run run(input);
+  TrajectoryReader* reader = &run.reader();
   std::unique_ptr<TrajectoryWriter> writer;
   if (!output.empty()) {
     refuse_overwriting(input, output);
@@ -226,9 +227,10 @@ int correlate(int argc, char** argv) {
   require_positive("--max-radius", max_radius);
   if (vm.count("fit-min") && !(fit_min >= 0 && std::isfinite(fit_min)))
     throw UsageError("--fit-min must be >= 0 and finite; got " + show(fit_min));
-  const AnalysisStart start = analysis_start(input, vm.count("from-strain") > 0, from_strain);
+  FrameInput run(input, vm.count("from-strain") > 0, from_strain);
+  const AnalysisStart start = run.start();
   if (chosen == LocalSolidFractionCorrelation::Method::grains && !vm.count("spacing")) spacing = 0.1;
-  auto reader = open_reader(input);
+  TrajectoryReader* reader = run.reader();
   LocalSolidFractionCorrelation correlation(chosen, spacing, max_radius);
   const unsigned workers = worker_count(threads);
   TessellationPool pool(margin, workers);
@@ -286,8 +288,9 @@ int persistence(int argc, char** argv) {
   std::vector<std::string> names;
   std::vector<AnalysisStart> starts;
   for (const auto& in : inputs) {
-    starts.push_back(analysis_start(in, vm.count("from-strain") > 0, from_strain));
-    auto reader = open_reader(in);
+    FrameInput run(in, vm.count("from-strain") > 0, from_strain);
+    starts.push_back(run.start());
+    TrajectoryReader* reader = run.reader();
     ContactPersistence p(static_cast<std::size_t>(max_lag));
     while (auto record = reader->next())
       if (const auto* f = std::get_if<Frame>(&*record); f && f->strain >= starts.back().strain) p.add(*f);

@@ -124,8 +124,9 @@ int network(int argc, char** argv) {
                          "mobilisation and the sliding contacts; rattlers; g(r).",
              options, positional, vm))
     return exit_ok;
-  const AnalysisStart start = analysis_start(input, vm.count("from-strain") > 0, from_strain);
-  auto reader = open_reader(input);
+  FrameInput run(input, vm.count("from-strain") > 0, from_strain);
+  const AnalysisStart start = run.start();
+  TrajectoryReader* reader = run.reader();
   if (!vm.count("shear-rate")) {
     rate = shear_rate_of(reader->parameters());
     if (!std::isfinite(rate))
@@ -158,11 +159,11 @@ int network(int argc, char** argv) {
     std::cerr << "gs-analyze: note: " << reader->source() << ": friction law " << limit_basis
               << "; the mobilisation is not measured\n";
   const NetworkAnalysis::Summary s = analysis.summary();
-  const NetworkRun run{reader->source(), start.basis, limit_basis, without_contacts, normal_only};
+  const NetworkRun report{reader->source(), start.basis, limit_basis, without_contacts, normal_only};
   if (vm.count("json"))
-    std::cout << network_json(run, analysis, s, vm.count("per-frame") > 0).str() << "\n";
+    std::cout << network_json(report, analysis, s, vm.count("per-frame") > 0).str() << "\n";
   else
-    print_network(run, s);
+    print_network(report, s);
   return exit_ok;
 }
 

@@ -1,6 +1,7 @@
 #include "run_input.hpp"
 
 #include <cmath>
+#include <memory>
 #include <optional>
 
 #include "archive.hpp"
@@ -13,18 +14,35 @@
 
 namespace gs::analyze {
 
+namespace {
+
+AnalysisStart given_start(double strain) {
+  if (!std::isfinite(strain)) throw UsageError("--from-strain must be finite; got " + show(strain));
+  return {strain, "--from-strain"};
+}
+
+}  // namespace
+
 AnalysisStart analysis_start(const std::string& input, bool given, double strain) {
-  if (given) {
-    if (!std::isfinite(strain)) throw UsageError("--from-strain must be finite; got " + show(strain));
-    return {strain, "--from-strain"};
+  return FrameInput(input, given, strain).start();
+}
+
+FrameInput::FrameInput(const std::string& path, bool given, double strain) {
+  if (given) m_start = given_start(strain);
+  m_run = std::make_unique<Run>(path);
+  if (given) return;
+  if (path == "-") {
+    m_start = {-INFINITY, "all frames: a stream on stdin cannot be read twice for its steady state"};
+    return;
   }
-  if (input == "-") return {-INFINITY, "all frames: a stream on stdin cannot be read twice for its steady state"};
   try {
-    const Rheology r = measure_rheology(input, false);
-    return {r.steady_strain, "the steady state rheology detects"};
+    m_start = {observed_rheology(*m_run).steady_strain, "the steady state rheology detects"};
   } catch (const InputError& e) {
-    return {-INFINITY, std::string("all frames: no steady state to detect (") + e.what() + ")"};
+    m_start = {-INFINITY, std::string("all frames: no steady state to detect (") + e.what() + ")"};
   }
+  // An archive's observables came from its index: its frames are all still to read. A stream
+  // was read through for them: its frames come from a second opening.
+  if (!m_run->is_archive()) m_run = std::make_unique<Run>(path);
 }
 
 Rheology observed_rheology(Run& run) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -30,6 +31,22 @@ struct AnalysisStart {
   std::string basis;
 };
 AnalysisStart analysis_start(const std::string& input, bool given, double strain);
+
+/// A run opened for a command's frame analysis: where it starts (as analysis_start) and the
+/// run whose frames the command reads. An archive is opened once (its observables come from its
+/// index); a stream file is read through for its steady state and opened again for its frames;
+/// stdin is read once, from its first frame.
+class FrameInput {
+ public:
+  FrameInput(const std::string& path, bool given, double strain);
+  const AnalysisStart& start() const { return m_start; }
+  Run& run() { return *m_run; }
+  TrajectoryReader* reader() { return &m_run->reader(); }
+
+ private:
+  AnalysisStart m_start;
+  std::unique_ptr<Run> m_run;
+};
 
 /// The friction law of a run's mobilisation (NetworkAnalysis): the values given (the network
 /// command's --friction, --stiffness, --coulomb-limit; empty law: not given), else its

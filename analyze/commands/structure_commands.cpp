@@ -81,13 +81,14 @@ int clusters(int argc, char** argv) {
   const BondRule rule = parse_bond_rule(rule_name);
   if (tracked < 2 || tracked > (1L << 31))
     throw UsageError("--tracked-size must be a number of grains in [2, 2^31]; got " + std::to_string(tracked));
-  const double start = analysis_start(input, vm.count("from-strain") > 0, from_strain).strain;
+  FrameInput run(input, vm.count("from-strain") > 0, from_strain);
+  const double start = run.start().strain;
   const bool voids = !vm.count("no-voids");
   ContactClusters clusters(rule, duration, static_cast<std::size_t>(tracked));
   VoidRegions regions(threshold);
   const unsigned workers = worker_count(threads);
   TessellationPool pool(margin, workers);
-  auto reader = open_reader(input);
+  TrajectoryReader* reader = run.reader();
   // The networks and the voids (a tessellation each) in parallel; what follows clusters from
   // frame to frame (their lifetimes, lasting bonds), in order.
   struct Found {
@@ -159,8 +160,9 @@ int profile(int argc, char** argv) {
     return exit_ok;
   if (bins < 0 || bins > 1000000) throw UsageError("--bins must be in [0, 10^6] (0: automatic); got " + std::to_string(bins));
   o.bins = static_cast<std::size_t>(bins);
-  const double start = analysis_start(input, vm.count("from-strain") > 0, from_strain).strain;
-  auto reader = open_reader(input);
+  FrameInput run(input, vm.count("from-strain") > 0, from_strain);
+  const double start = run.start().strain;
+  TrajectoryReader* reader = run.reader();
   if (!vm.count("shear-rate")) {
     rate = shear_rate_of(reader->parameters());
     if (!std::isfinite(rate))
