@@ -213,4 +213,29 @@ void FlowProfile::finish() {
               brief(100 * m_fractured) + " % of the windows)";
 }
 
+FlowProfile::Summary FlowProfile::summary() const {
+  Summary s;
+  s.frames = m_frames;
+  s.bins = m_bins;
+  s.s = centres();
+  s.v_x = m_u;
+  s.solid_fraction = m_nu;
+  s.sigma_xy = m_sxy;
+  s.sigma_yy = m_syy;
+  s.local_shear_rate = m_g;
+  for (const Window& w : m_windows) {
+    s.window_from.push_back(w.from_strain);
+    s.window_to.push_back(w.to_strain);
+    s.window_localisation.push_back(w.localisation);
+    s.window_loosest_ratio.push_back(w.loosest_ratio);
+  }
+  s.localisation = m_localisation;
+  s.loosest_ratio = m_loosest;
+  s.banded_fraction = m_banded;
+  s.fractured_fraction = m_fractured;
+  s.state = m_state;
+  s.verdict = m_verdict;
+  return s;
+}
+
 }  // namespace gs::analyze

@@ -75,6 +75,16 @@ class FlowProfile {
   /// One line with the numbers behind the state.
   const std::string& verdict() const { return m_verdict; }
 
+  /// Everything above after finish(), the windows as columns.
+  struct Summary {
+    std::size_t frames = 0, bins = 0;
+    std::vector<double> s, v_x, solid_fraction, sigma_xy, sigma_yy, local_shear_rate;
+    std::vector<double> window_from, window_to, window_localisation, window_loosest_ratio;
+    double localisation = 0.0, loosest_ratio = 1.0, banded_fraction = 0.0, fractured_fraction = 0.0;
+    std::string state, verdict;
+  };
+  Summary summary() const;
+
  private:
   struct Sums {
     std::vector<double> mass, momentum, area, sxy, syy;

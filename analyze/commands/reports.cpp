@@ -60,37 +60,30 @@ Json persistence_json(const std::string& source, const ContactPersistence::Summa
 }
 
 Json profile_json(const std::string& source, const FlowProfile& flow, double start, double rate) {
-  std::vector<double> from, to, lambda, loosest;
-  for (const auto& w : flow.windows()) {
-    from.push_back(w.from_strain);
-    to.push_back(w.to_strain);
-    lambda.push_back(w.localisation);
-    loosest.push_back(w.loosest_ratio);
-  }
+  const FlowProfile::Summary p = flow.summary();
   return Json()
-                   .text("source", source)
-                   .integer("frames", static_cast<long long>(flow.frames()))
-                   .number("from_strain", start)
-                   .number("shear_rate", rate)
-                   .integer("bins", static_cast<long long>(flow.bins()))
-                   .array("s", flow.centres())
-                   .array("v_x", flow.velocity())
-                   .array("solid_fraction", flow.solid_fraction())
-                   .array("sigma_xy", flow.shear_stress())
-                   .array("sigma_yy", flow.normal_stress())
-                   .array("local_shear_rate", flow.shear_rate())
-                   .object("windows", Json()
-                                          .array("from_strain", from)
-                                          .array("to_strain", to)
-                                          .array("localisation", lambda)
-                                          .array("loosest_ratio", loosest))
-                   .number("localisation", flow.localisation())
-                   .number("loosest_ratio", flow.loosest_ratio())
-                   .number("banded_fraction", flow.banded_fraction())
-                   .number("fractured_fraction", flow.fractured_fraction())
-                   .text("state", flow.state())
-                   .text("verdict", flow.verdict())
-;
+      .text("source", source)
+      .integer("frames", static_cast<long long>(p.frames))
+      .number("from_strain", start)
+      .number("shear_rate", rate)
+      .integer("bins", static_cast<long long>(p.bins))
+      .array("s", p.s)
+      .array("v_x", p.v_x)
+      .array("solid_fraction", p.solid_fraction)
+      .array("sigma_xy", p.sigma_xy)
+      .array("sigma_yy", p.sigma_yy)
+      .array("local_shear_rate", p.local_shear_rate)
+      .object("windows", Json()
+                             .array("from_strain", p.window_from)
+                             .array("to_strain", p.window_to)
+                             .array("localisation", p.window_localisation)
+                             .array("loosest_ratio", p.window_loosest_ratio))
+      .number("localisation", p.localisation)
+      .number("loosest_ratio", p.loosest_ratio)
+      .number("banded_fraction", p.banded_fraction)
+      .number("fractured_fraction", p.fractured_fraction)
+      .text("state", p.state)
+      .text("verdict", p.verdict);
 }
 
 Json clusters_json(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,

@@ -40,7 +40,26 @@ fractured (gs-analyze profile). accumulate(frame) in order of strain, finish(), 
       .def_property_readonly("banded_fraction", &FlowProfile::banded_fraction)
       .def_property_readonly("fractured_fraction", &FlowProfile::fractured_fraction)
       .def_property_readonly("state", &FlowProfile::state)
-      .def_property_readonly("verdict", &FlowProfile::verdict);
+      .def_property_readonly("verdict", &FlowProfile::verdict)
+      .def("summary", [](const FlowProfile& p) {
+        const FlowProfile::Summary s = p.summary();
+        py::dict d;
+        d["frames"] = s.frames;
+        d["bins"] = s.bins;
+        d["s"] = to_numpy(s.s);
+        d["v_x"] = to_numpy(s.v_x);
+        d["solid_fraction"] = to_numpy(s.solid_fraction);
+        d["sigma_xy"] = to_numpy(s.sigma_xy);
+        d["sigma_yy"] = to_numpy(s.sigma_yy);
+        d["local_shear_rate"] = to_numpy(s.local_shear_rate);
+        d["localisation"] = s.localisation;
+        d["loosest_ratio"] = s.loosest_ratio;
+        d["banded_fraction"] = s.banded_fraction;
+        d["fractured_fraction"] = s.fractured_fraction;
+        d["state"] = s.state;
+        d["verdict"] = s.verdict;
+        return d;
+      });
 }
 
 py::dict cluster_summary(const ContactClusters& c) {

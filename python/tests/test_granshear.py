@@ -150,6 +150,7 @@ def test_profile_matches_profile(run_path):
     profile.finish()
     assert list(profile.v_x) == report["v_x"] and list(profile.solid_fraction) == report["solid_fraction"]
     assert list(profile.sigma_xy) == report["sigma_xy"] and profile.state == report["state"]
+    assert profile.summary()["localisation"] == report["localisation"]
     assert np.mean(profile.local_shear_rate) == pytest.approx(1.0, abs=1e-12)  # the mean of g is the imposed rate
 
 

@@ -13,6 +13,8 @@ import os
 import h5py
 import numpy as np
 
+import granshear
+
 
 def pair(estimate):
     return [np.nan if estimate[k] is None else estimate[k] for k in ("mean", "error")]
@@ -88,14 +90,13 @@ def main(argv=None):
             for key, value in p["persistence_strain"].items():
                 g["persistence"].attrs[key] = np.nan if value is None else value
             g.attrs["hidden_grains"] = a["tessellate"]["hidden_grains"]
-            with h5py.File(os.path.join(args.runs, f"{name}.h5"), "r") as run:
-                g.attrs["grains"] = run["particles/disks/radius"].shape[0]
-                parameters = run["parameters"].attrs
-                g.attrs["stiffness"] = float(parameters.get("stiffness", b"1e4"))
-                # The contact law's variants (docs/model.md); runs from before them had the defaults.
-                g.attrs["law"] = "coulomb_limit {}, dashpot_pull {}".format(
-                    parameters.get("coulomb_limit", b"elastic").decode(),
-                    parameters.get("dashpot_pull", b"yes").decode())
+            run = granshear.Run(os.path.join(args.runs, f"{name}.h5"))
+            g.attrs["grains"] = len(run.frame(0))
+            parameters = run.parameters
+            g.attrs["stiffness"] = float(parameters.get("stiffness", "1e4"))
+            # The contact law's variants (docs/model.md); runs from before them had the defaults.
+            g.attrs["law"] = "coulomb_limit {}, dashpot_pull {}".format(
+                parameters.get("coulomb_limit", "elastic"), parameters.get("dashpot_pull", "yes"))
             for key in ("flow_state", "flow_verdict", "law_point", "localisation", "loosest_ratio"):
                 g.attrs[key] = np.nan if r.get(key) is None else r[key]
             f = a["profile"]
@@ -142,21 +143,22 @@ def main(argv=None):
             tess = os.path.join(args.runs, f"{name}.tess.h5")
             if not os.path.exists(tess):
                 continue
-            with h5py.File(tess, "r") as f:
-                d = f["particles/disks"]
-                s = snapshots.create_group(name)
-                s["position"] = d["position/value"][-1]
-                s["radius"] = d["radius"][:]
-                s["local_solid_fraction"] = d["local_solid_fraction/value"][-1]
-                s["edges"] = d["box/edges/value"][-1]
-                labels = os.path.join(args.runs, f"{name}.clusters.json")
-                if os.path.exists(labels):
-                    last = json.load(open(labels)).get("last_frame", {})
-                    for key in ("cluster", "cluster_spans", "void"):
-                        if key in last:
-                            s[key] = np.array(last[key], dtype=np.int64)
-                s.attrs["inertial_number"] = float(i)
-                s.attrs["cohesion_number"] = float(e)
+            tessellated = granshear.Run(tess)
+            last_frame = tessellated.frame(tessellated.frame_count - 1)
+            s = snapshots.create_group(name)
+            s["position"] = last_frame.position
+            s["radius"] = last_frame.radius
+            s["local_solid_fraction"] = last_frame.local_solid_fraction
+            box = last_frame.box
+            s["edges"] = np.array([[box.length, 0.0], [box.offset, box.height]])
+            labels = os.path.join(args.runs, f"{name}.clusters.json")
+            if os.path.exists(labels):
+                last = json.load(open(labels)).get("last_frame", {})
+                for key in ("cluster", "cluster_spans", "void"):
+                    if key in last:
+                        s[key] = np.array(last[key], dtype=np.int64)
+            s.attrs["inertial_number"] = float(i)
+            s.attrs["cohesion_number"] = float(e)
     os.replace(temporary, args.output)
 
 
