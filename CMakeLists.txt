@@ -53,6 +53,7 @@ add_library(gs_lib STATIC
   lib/run_parameters.cpp
   lib/run.cpp
   lib/text_file.cpp
+  lib/whole_output.cpp
 )
 target_include_directories(gs_lib PUBLIC lib ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(gs_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -132,12 +132,15 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
 
 // ---------------------------------------------------------------------------------------------
 
-StreamWriter::StreamWriter(const std::string& path, const Parameters& parameters, bool append)
+StreamWriter::StreamWriter(const std::string& path, const Parameters& parameters, Mode mode)
     : m_path(path == "-" ? "stdout" : path) {
+  const bool append = mode == Mode::append;
   if (path == "-") {
     m_file = stdout;
   } else {
-    m_file = std::fopen(path.c_str(), append ? "ab" : "wb");
+    if (mode == Mode::whole) m_whole = std::make_unique<WholeOutput>(path);
+    const std::string& open = m_whole ? m_whole->write_path() : path;
+    m_file = std::fopen(open.c_str(), append ? "ab" : "wb");
     if (!m_file) throw InputError("cannot open " + path + " for writing: " + system_error());
   }
   try {
@@ -221,6 +224,7 @@ void StreamWriter::close() {
   const bool ok = m_file == stdout ? std::fflush(m_file) == 0 : std::fclose(m_file) == 0;
   m_file = nullptr;
   if (!ok) throw InputError("cannot close " + m_path + ": " + system_error());
+  if (m_whole) m_whole->commit();
 }
 
 // ---------------------------------------------------------------------------------------------

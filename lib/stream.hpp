@@ -9,10 +9,12 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "trajectory.hpp"
+#include "whole_output.hpp"
 
 namespace gs {
 
@@ -28,10 +30,19 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
 /// killed writer leaves every earlier record readable.
 class StreamWriter final : public TrajectoryWriter {
  public:
-  /// path "-" writes to stdout. With append, records are added to an existing stream whose
-  /// damaged tail and end record were already cut off (truncate_stream); its records are
-  /// counted so that the end record is the same as if it had been written in one go.
-  StreamWriter(const std::string& path, const Parameters& parameters, bool append = false);
+  enum class Mode {
+    /// Records appear as they are written: a journal, a pipe (gs-sim's own output).
+    progressive,
+    /// Records are added to an existing stream whose damaged tail and end record were already
+    /// cut off (truncate_stream); its records are counted so that the end record is the same
+    /// as if it had been written in one go.
+    append,
+    /// A file appears under its name only complete, at close() (WholeOutput: a FIFO or a
+    /// device is written directly): a converted or analysed copy of a run.
+    whole,
+  };
+  /// path "-" writes to stdout.
+  StreamWriter(const std::string& path, const Parameters& parameters, Mode mode = Mode::progressive);
   ~StreamWriter() override;
   StreamWriter(const StreamWriter&) = delete;
   StreamWriter& operator=(const StreamWriter&) = delete;
@@ -46,6 +57,7 @@ class StreamWriter final : public TrajectoryWriter {
  private:
   /// The header, or the count of an existing stream to append to (the part that may throw).
   void start(const std::string& path, const Parameters& parameters, bool append);
+  std::unique_ptr<WholeOutput> m_whole;
   void put_record(RecordTag tag, const std::vector<unsigned char>& payload);
   std::string m_path;
   std::FILE* m_file = nullptr;

@@ -1,5 +1,5 @@
-// A text output (a report) written whole or not at all: to a temporary file beside it, every
-// write and the close checked, then renamed onto its name.
+// A text output (a report) written whole or not at all (WholeOutput), every write and the close
+// checked.
 #pragma once
 
 #include <string>

@@ -23,8 +23,16 @@ Format format_for(const std::string& path) {
   return Format::stream;
 }
 
+bool readable_once(const std::string& path) {
+  if (path == "-") return true;
+  struct stat status {};
+  return ::stat(path.c_str(), &status) == 0 && (S_ISFIFO(status.st_mode) || S_ISCHR(status.st_mode));
+}
+
 std::unique_ptr<TrajectoryReader> open_reader(const std::string& path) {
-  if (path == "-") return std::make_unique<StreamReader>(path);
+  // Read once and in order: a stream, whose reader checks its magic itself (peeking at its
+  // first bytes here would lose them).
+  if (readable_once(path)) return std::make_unique<StreamReader>(path);
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) throw InputError("cannot open " + path + ": " + std::strerror(errno));
   unsigned char magic[8] = {};
@@ -56,7 +64,7 @@ std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format fo
     if (path == "-") throw UsageError("an archive cannot be written to stdout; use a stream");
     return std::make_unique<ArchiveWriter>(path, parameters);
   }
-  return std::make_unique<StreamWriter>(path, parameters);
+  return std::make_unique<StreamWriter>(path, parameters, StreamWriter::Mode::whole);
 }
 
 }  // namespace gs

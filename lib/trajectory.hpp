@@ -45,6 +45,11 @@ enum class Format { stream, archive };
 /// The format a path implies: "-" and anything but *.h5 / *.hdf5 / *.h5md is a stream.
 Format format_for(const std::string& path);
 
+/// Whether `path` can be read only once, in order: stdin ("-"), a FIFO, a character device
+/// (the /dev/fd/N of a shell's <(...)). Such a run is a stream, and what needs a second reading
+/// (a steady state found before its frames) must do without.
+bool readable_once(const std::string& path);
+
 /// Opens an archive or a stream (detected from its first bytes); "-" is stdin.
 std::unique_ptr<TrajectoryReader> open_reader(const std::string& path);
 /// Throws UsageError when `output` names the same file as `input` (same device and inode, so

@@ -1,6 +1,7 @@
 #include "run_driver.hpp"
 
 #include "observables.hpp"
+#include "text_file.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -84,11 +85,11 @@ void write_summary(const std::string& path, const std::string& journal, std::int
   j["mean_sigma_yy"] = syy;
   j["mean_solid_fraction"] = nu;
   j["mean_effective_friction"] = mu;
-  std::ofstream out(path);
-  if (!out) throw InputError("cannot write --summary file " + path + ": " + std::strerror(errno));
-  out << j.dump(2) << "\n";
-  out.close();
-  if (!out) throw InputError("cannot write --summary file " + path + ": " + std::strerror(errno));
+  try {
+    write_text_file(path, j.dump(2) + "\n");  // whole or not at all
+  } catch (const InputError& e) {
+    throw InputError(std::string("--summary: ") + e.what());
+  }
 }
 
 /// The step intervals of the schedule: at least one step each.
@@ -309,7 +310,7 @@ Started resume(const RunRequest& request, const std::string& journal, const std:
   check_given(request.given, RunParameters{s.sim->parameters(), s.schedule}, "the resumed run");
   intervals(*s.sim, s.schedule);  // refuses a run that cannot be counted, before any change
   truncate_stream(journal, static_cast<std::uint64_t>(extra[0]));
-  s.writer = std::make_unique<StreamWriter>(journal, Parameters{}, true);
+  s.writer = std::make_unique<StreamWriter>(journal, Parameters{}, StreamWriter::Mode::append);
   return s;
 }
 

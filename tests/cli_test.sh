@@ -568,6 +568,28 @@ expect full-disk-no-temporaries sh -c '! ls -a | grep -q "^\.fat.*tmp"'
 check full-disk-export-contacts 1 "$analyze" export fat.gs -o /dev/null --contacts /dev/full
 check full-disk-export 1 "$analyze" export fat.gs -o /dev/full
 check full-disk-summary 1 "$sim" -N 150 --strain 0.05 -q -o summary-full.gs --summary /dev/full
+# Stream and text outputs too appear only complete: a failure keeps the file that was there.
+for out in cat.gs tess.gs import.gs export.dump export.contacts export.xyz; do echo "earlier $out" >"kept-$out"; done
+check half-written-cat 1 full "$analyze" cat fat.gs -o kept-cat.gs
+check half-written-tessellate 1 full "$analyze" tessellate fat.gs -o kept-tess.gs
+"$analyze" export fat.gs -o fat.dump --contacts fat.contacts
+check half-written-import 1 full "$analyze" import fat.dump --contacts fat.contacts --pressure 1 --shear-rate 0.1 -o kept-import.gs
+check half-written-export 1 full "$analyze" export fat.gs -o kept-export.dump --contacts kept-export.contacts
+check half-written-xyz 1 full "$analyze" export fat.gs --format xyz -o kept-export.xyz
+for out in cat.gs tess.gs import.gs export.dump export.contacts export.xyz; do
+  expect "half-written-$out-kept" test "$(cat "kept-$out")" = "earlier $out"
+done
+expect half-written-no-temporaries sh -c '! ls -a | grep -q "^\.kept.*tmp"'
+# A FIFO is written through, not replaced (a stream to a pipe is what streams are for).
+mkfifo pipe.gs
+"$analyze" cat keep.gs -o pipe.gs & writer=$!
+"$analyze" info pipe.gs >fifo-info.txt
+wait $writer
+expect fifo-written-through test -p pipe.gs
+expect fifo-read-back grep -q "^frames" fifo-info.txt
+# A pipe given by name (a shell's <(...)) is read once, as stdin is: no second reading.
+check pipe-by-name-rheology 0 "$analyze" rheology <("$analyze" cat fat.gs -o -)
+expect pipe-by-name-says-why grep -q "is a pipe, which cannot be read again" out.txt
 check full-disk-run 1 full "$sim" -N 600 --strain 0.3 --frame-every 0.02 -q -o full-run.h5
 expect full-disk-run-resumable test -e full-run.h5.checkpoint -a -e full-run.h5.journal
 # A stale temporary of a writer that was killed is removed by the next writer of that name.

@@ -20,6 +20,7 @@
 #include "options.hpp"
 #include "stream.hpp"
 #include "trajectory.hpp"
+#include "whole_output.hpp"
 #include "xyz.hpp"
 
 namespace gs::analyze {
@@ -148,8 +149,9 @@ void select_frames(const std::string& input, const std::string& range, long& fir
   stride = 1;
   if (range.empty()) return;
   long count = std::numeric_limits<long>::max();
-  if (input == "-") {
-    if (range.find('-') != std::string::npos) throw UsageError("negative frame indices need a file, not stdin");
+  if (readable_once(input)) {
+    if (range.find('-') != std::string::npos)
+      throw UsageError("negative frame indices need a file, not " + std::string(input == "-" ? "stdin" : "a pipe"));
   } else {
     auto counter = open_reader(input);
     count = 0;
@@ -159,7 +161,7 @@ void select_frames(const std::string& input, const std::string& range, long& fir
   parse_range(range, count, first, last, stride);
   if (first >= last)
     throw UsageError("--frames " + range + " selects no frame" +
-                     (input == "-" ? std::string() : " of the " + std::to_string(count) + " in " + input));
+                     (readable_once(input) ? std::string() : " of the " + std::to_string(count) + " in " + input));
 }
 
 }  // namespace
@@ -208,7 +210,7 @@ int cat(int argc, char** argv) {
   select_frames(input, range, first, last, stride);
   auto reader = open_reader(input);
   refuse_overwriting(input, output);
-  StreamWriter writer(output, reader->parameters());
+  StreamWriter writer(output, reader->parameters(), StreamWriter::Mode::whole);
   copy_records(*reader, writer, first, last, stride);
   writer.close();
   report_tail(*reader);
@@ -246,14 +248,18 @@ int export_frames(int argc, char** argv) {
   if (!contacts.empty() && contacts == output)
     throw UsageError("--contacts and --output are the same file " + output);
   auto reader = open_reader(input);
+  // Each file appears under its name only complete (WholeOutput): a failure keeps what was there.
+  std::unique_ptr<WholeOutput> whole_file, whole_contacts;
   std::ofstream file, contact_file;
   if (output != "-") {
-    file.open(output);
-    if (!file) throw InputError("cannot open " + output + " for writing");
+    whole_file = std::make_unique<WholeOutput>(output);
+    file.open(whole_file->write_path());
+    if (!file) throw InputError("cannot open " + output + " for writing: " + std::strerror(errno));
   }
   if (!contacts.empty()) {
-    contact_file.open(contacts);
-    if (!contact_file) throw InputError("cannot open " + contacts + " for writing");
+    whole_contacts = std::make_unique<WholeOutput>(contacts);
+    contact_file.open(whole_contacts->write_path());
+    if (!contact_file) throw InputError("cannot open " + contacts + " for writing: " + std::strerror(errno));
   }
   std::ostream& out = output == "-" ? std::cout : file;
   out << std::setprecision(17);
@@ -285,6 +291,8 @@ int export_frames(int argc, char** argv) {
     contact_file.close();
     if (!contact_file) throw InputError("cannot write " + contacts + ": " + std::strerror(errno));
   }
+  if (whole_file) whole_file->commit();
+  if (whole_contacts) whole_contacts->commit();
   report_tail(*reader);
   return exit_ok;
 }

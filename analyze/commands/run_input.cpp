@@ -31,8 +31,9 @@ FrameInput::FrameInput(const std::string& path, bool given, double strain) {
   if (given) m_start = given_start(strain);
   m_run = std::make_unique<Run>(path);
   if (given) return;
-  if (path == "-") {
-    m_start = {-INFINITY, "all frames: a stream on stdin cannot be read twice for its steady state"};
+  if (readable_once(path)) {
+    m_start = {-INFINITY, path == "-" ? "all frames: a stream on stdin cannot be read twice for its steady state"
+                                      : "all frames: a pipe cannot be read twice for its steady state"};
     return;
   }
   try {
@@ -77,8 +78,9 @@ Rheology measure_rheology(const std::string& path, bool profile) {
   Run run(path);
   Rheology r = observed_rheology(run);
   const double rate = run.shear_rate();
-  if (profile && path == "-") {
-    r.flow_verdict = "unknown: a stream on stdin cannot be read again for the profile";
+  if (profile && readable_once(path)) {
+    r.flow_verdict = path == "-" ? "unknown: a stream on stdin cannot be read again for the profile"
+                                 : "unknown: " + path + " is a pipe, which cannot be read again for the profile";
   } else if (profile && std::isfinite(rate)) {
     FlowProfile flow(rate, FlowProfile::Options{});
     // An archive gives its frames from the same opening; a stream file is opened again.
