@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "archive.hpp"
 #include "error.hpp"
@@ -56,6 +57,49 @@ void refuse_overwriting(const std::string& input, const std::string& output) {
   if (in.st_dev == out.st_dev && in.st_ino == out.st_ino)
     throw UsageError("the output " + output + " is the input " + input +
                      ": writing it would destroy what is read; choose another output");
+}
+
+namespace {
+
+/// Whether two names are one file: the same inode when both exist, else the same path once the
+/// existing part of each is resolved (links, "..", "./").
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  // A link is followed even when its target does not exist yet (a writer would create it).
+  auto resolved = [](const std::string& name, std::error_code& error) {
+    namespace fs = std::filesystem;
+    fs::path path = fs::absolute(name, error);
+    std::error_code absent;  // a name that does not exist is no link: not an error here
+    for (int hops = 0; hops < 16 && !error && fs::is_symlink(fs::symlink_status(path, absent)); ++hops) {
+      const fs::path target = fs::read_symlink(path, error);
+      path = target.is_absolute() ? target : path.parent_path() / target;
+    }
+    return error ? path : fs::weakly_canonical(path, error);
+  };
+  std::error_code error;
+  const auto ca = resolved(a, error);
+  if (error) return a == b;
+  const auto cb = resolved(b, error);
+  return error ? a == b : ca == cb;
+}
+
+}  // namespace
+
+void refuse_same_files(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs) {
+  auto named = [](const NamedFile& f) { return !f.path.empty() && f.path != "-"; };
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    const NamedFile& out = outputs[k];
+    if (!named(out)) continue;
+    for (const NamedFile& in : inputs)
+      if (named(in) && same_file(in.path, out.path))
+        throw UsageError("the " + out.role + " " + out.path + " is the " + in.role + " " + in.path +
+                         ": writing it would destroy what is read; choose another");
+    for (std::size_t other = 0; other < k; ++other)
+      if (named(outputs[other]) && same_file(outputs[other].path, out.path))
+        throw UsageError("the " + out.role + " " + out.path + " is also the " + outputs[other].role + " " +
+                         outputs[other].path + ": one would overwrite the other; choose another");
+  }
 }
 
 std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format format,

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "frame.hpp"
 
@@ -56,6 +57,15 @@ std::unique_ptr<TrajectoryReader> open_reader(const std::string& path);
 /// also through another path or a link): writing it would destroy what is being read.
 /// "-" and outputs that do not exist yet pass.
 void refuse_overwriting(const std::string& input, const std::string& output);
+
+/// A file a command reads or writes, by its role ("--output", "--summary", "--config").
+struct NamedFile {
+  std::string role, path;
+};
+/// Throws UsageError when an output is the same file as an input or as another output (the
+/// same name, also through another path or a link, or the same inode): writing it would destroy
+/// the other, and the run would read or leave what it wrote. "-" and empty paths pass.
+void refuse_same_files(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
 
 /// Opens a writer of the given format; "-" is stdout (stream only).
 std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format format,

@@ -373,7 +373,12 @@ void run(const RunRequest& request) {
   const std::string journal = to_stdout ? "-" : archive ? output + ".journal" : output;
   const std::string checkpoint = to_stdout ? "" : output + ".checkpoint";
   if (request.resume && to_stdout) throw UsageError("--resume needs a file --output, not '-'");
-  if (!request.init.empty()) refuse_overwriting(init_path(request.init), output);
+  // Every output against every input and every other output, the run's own files included.
+  refuse_same_files({{"--config", request.config}, {"--init", request.init.empty() ? "" : init_path(request.init)}},
+                    {{"--output", output},
+                     {"checkpoint", checkpoint},
+                     {"journal", journal == output ? "" : journal},
+                     {"--summary", request.summary}});
   if (!request.summary.empty() && !to_stdout) check_writable(request.summary);
   if (archive) (void)ArchiveWriter::resolve_target(output);  // a device or a directory: before the run
   std::optional<JournalLock> lock;

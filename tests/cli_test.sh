@@ -523,6 +523,21 @@ check init-huge-frame 2 "$sim" --init keep.gs:99999999999999999999 --strain 0.05
 check init-other-grains 2 "$sim" --init keep.gs --grains 300 --strain 0.05 -q -o init2.gs
 check init-diameters 2 "$sim" --init keep.gs --diameter-min 0.5 --strain 0.05 -q -o init2.gs
 check unwritable-summary 1 "$sim" -N 150 --strain 0.05 -q -o summ.gs --summary /nonexistent/s.json
+# An output that is another file of the same run: refused before anything is written, in any
+# spelling (the name, another path to it, a link to a file not made yet), and what was there kept.
+cp run.ini same.ini
+check same-summary-output 2 "$sim" -N 150 --strain 0.05 -q -o same.gs --summary same.gs
+check same-summary-other-path 2 "$sim" -N 150 --strain 0.05 -q -o same.gs --summary ./a_directory/../same.gs
+ln -sf same2.gs same-link.json
+check same-summary-link 2 "$sim" -N 150 --strain 0.05 -q -o same2.gs --summary same-link.json
+check same-summary-checkpoint 2 "$sim" -N 150 --strain 0.05 -q -o same.h5 --summary same.h5.checkpoint
+check same-summary-journal 2 "$sim" -N 150 --strain 0.05 -q -o same.h5 --summary same.h5.journal
+check same-config-output 2 "$sim" --config same.ini -q -o same.ini
+check same-config-summary 2 "$sim" --config same.ini -q -o same3.gs --summary same.ini
+expect same-config-kept cmp -s same.ini run.ini
+expect same-nothing-written sh -c 'test ! -e same.gs -a ! -e same2.gs -a ! -e same.h5 -a ! -e same3.gs'
+check same-export-outputs 2 "$analyze" export keep.gs -o both.dump --contacts ./a_directory/../both.dump
+check same-all-reports 2 "$analyze" all keep.h5 --reports keep -o keep.rheology.json
 expect unwritable-summary-before-the-run test ! -e summ.gs
 # A killed run is not overwritten by a fresh one, and not by a second one running beside it.
 (exec "$sim" -N 3000 --strain 50 --checkpoint-every 0.001 -q -o busy.h5) &

@@ -269,6 +269,11 @@ int all(int argc, char** argv) {
   if (!run.is_archive())
     throw UsageError(run.source() + ": all reads an archive (its observables first, then every frame once); "
                      "pack a stream first (gs-analyze pack RUN -o RUN.h5)");
+  std::vector<NamedFile> outputs{{"--tessellation-output", o.tessellation_output}};
+  if (!reports.empty())
+    for (const char* part : {"rheology", "tessellate", "correlate", "persistence", "profile", "clusters", "tensile", "network"})
+      outputs.push_back({"report", reports + "." + part + ".json"});
+  refuse_same_files({{"RUN", input}}, outputs);
   std::unique_ptr<TrajectoryWriter> writer;
   if (!o.tessellation_output.empty()) {
     refuse_overwriting(input, o.tessellation_output);

@@ -245,8 +245,7 @@ int export_frames(int argc, char** argv) {
   if (stride != 1) throw UsageError("--frames of export takes A:B, no stride; got " + range);
   refuse_overwriting(input, output);
   if (!contacts.empty()) refuse_overwriting(input, contacts);
-  if (!contacts.empty() && contacts == output)
-    throw UsageError("--contacts and --output are the same file " + output);
+  refuse_same_files({}, {{"--output", output}, {"--contacts", contacts}});
   auto reader = open_reader(input);
   // Each file appears under its name only complete (WholeOutput): a failure keeps what was there.
   std::unique_ptr<WholeOutput> whole_file, whole_contacts;
