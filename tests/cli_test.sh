@@ -588,6 +588,10 @@ for out in cat.gs tess.gs import.gs export.dump export.contacts export.xyz; do e
 check half-written-cat 1 full "$analyze" cat fat.gs -o kept-cat.gs
 check half-written-tessellate 1 full "$analyze" tessellate fat.gs -o kept-tess.gs
 "$analyze" export fat.gs -o fat.dump --contacts fat.contacts
+# import -o -: stdout is the stream alone (its report goes to stderr), so that it pipes.
+"$analyze" import fat.dump --contacts fat.contacts --pressure 1 --shear-rate 0.1 -o - 2>import-report.txt | "$analyze" info - >import-piped.txt
+expect import-stdout-is-the-stream grep -q "^complete *yes" import-piped.txt
+expect import-report-on-stderr grep -q "^imported" import-report.txt
 check half-written-import 1 full "$analyze" import fat.dump --contacts fat.contacts --pressure 1 --shear-rate 0.1 -o kept-import.gs
 check half-written-export 1 full "$analyze" export fat.gs -o kept-export.dump --contacts kept-export.contacts
 check half-written-xyz 1 full "$analyze" export fat.gs --format xyz -o kept-export.xyz

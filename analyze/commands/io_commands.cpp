@@ -327,7 +327,9 @@ int import_run(int argc, char** argv) {
   for (int k = 0; k < argc; ++k) command += (k ? " " : "gs-analyze ") + std::string(argv[k]);
   const ImportSummary s = import_lammps(o, command);
   const ImportUnits& u = s.units;
-  std::cout << "imported " << s.snapshots << " snapshots of " << s.grains << " grains from " << o.input
+  // With the stream on stdout (-o -), the report goes to stderr: stdout carries data only.
+  std::ostream& report = o.output == "-" ? std::cerr : std::cout;
+  report << "imported " << s.snapshots << " snapshots of " << s.grains << " grains from " << o.input
             << (o.contacts.empty() ? std::string(" (no contacts: frames only; rheology needs --contacts)")
                                    : " and " + o.contacts)
             << " into " << o.output << "\nunits: d = " << show(u.length) << ", m = " << show(u.mass)
