@@ -523,6 +523,18 @@ check init-huge-frame 2 "$sim" --init keep.gs:99999999999999999999 --strain 0.05
 check init-other-grains 2 "$sim" --init keep.gs --grains 300 --strain 0.05 -q -o init2.gs
 check init-diameters 2 "$sim" --init keep.gs --diameter-min 0.5 --strain 0.05 -q -o init2.gs
 check unwritable-summary 1 "$sim" -N 150 --strain 0.05 -q -o summ.gs --summary /nonexistent/s.json
+# laws: what a report may not say, and a threshold that is no number.
+"$sim" -N 150 --strain 0.3 -q -o laws-run.gs
+"$analyze" rheology laws-run.gs --json >good-report.json
+expect laws-report-made test -s good-report.json
+if [ -s good-report.json ]; then
+  sed 's/"error": [0-9.e+-]*/"error": -0.5/' good-report.json >negative-error.json
+  check laws-negative-error 1 "$analyze" laws negative-error.json
+  expect laws-negative-error-says grep -q "is negative: -0.5" err.txt
+  sed 's/"inertial_number": [0-9.e+-]*/"inertial_number": -0.1/' good-report.json >negative-i.json
+  check laws-negative-i 1 "$analyze" laws negative-i.json
+fi
+check laws-max-chi2-nan 2 "$analyze" laws keep.h5 --max-chi2 nan
 # An output that is another file of the same run: refused before anything is written, in any
 # spelling (the name, another path to it, a link to a file not made yet), and what was there kept.
 cp run.ini same.ini

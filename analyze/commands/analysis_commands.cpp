@@ -98,6 +98,8 @@ int laws(int argc, char** argv) {
                          "runs that are steady and homogeneous; the others are listed with their state.",
              options, positional, vm))
     return exit_ok;
+  if (!(max_chi2 > 0) || !std::isfinite(max_chi2))
+    throw UsageError("--max-chi2 must be > 0 and finite; got " + show(max_chi2));
   std::vector<Rheology> runs;
   for (const auto& in : inputs) {
     const bool report = in.size() > 5 && in.compare(in.size() - 5, 5, ".json") == 0;

@@ -1,5 +1,6 @@
 #include "rheology_report.hpp"
 
+#include <cmath>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -61,6 +62,7 @@ Rheology rheology_from_report(const std::string& path) {
       throw InputError(path + ": '" + key + "' has no mean and error");
     e.mean = number(v["mean"], std::string(key) + ".mean");
     e.error = number(v["error"], std::string(key) + ".error");
+    if (e.error < 0) throw InputError(path + ": '" + key + ".error' is negative: " + show(e.error));
     return e;
   };
   auto text = [&](const char* key) {
@@ -73,6 +75,10 @@ Rheology rheology_from_report(const std::string& path) {
   r.inertial_number = number(item("inertial_number"), "inertial_number");
   r.measured_inertial_number = number(item("measured_inertial_number"), "measured_inertial_number");
   r.cohesion_number = number(item("cohesion_number"), "cohesion_number");
+  if (!(r.inertial_number > 0) || !std::isfinite(r.inertial_number))
+    throw InputError(path + ": 'inertial_number' must be > 0; got " + show(r.inertial_number));
+  if (!(r.cohesion_number >= 0) || !std::isfinite(r.cohesion_number))
+    throw InputError(path + ": 'cohesion_number' must be >= 0; got " + show(r.cohesion_number));
   r.steady_strain = number(item("steady_from_strain"), "steady_from_strain");
   r.solid_fraction = estimate("solid_fraction");
   r.pressure = estimate("sigma_yy");
