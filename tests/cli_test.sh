@@ -535,6 +535,23 @@ if [ -s good-report.json ]; then
   check laws-negative-i 1 "$analyze" laws negative-i.json
 fi
 check laws-max-chi2-nan 2 "$analyze" laws keep.h5 --max-chi2 nan
+# A run's /parameters read as numbers only when the whole text is one, and I, eta in range;
+# an analysis that cannot find the steady state says that it takes every frame.
+"$sim" -N 150 --strain 0.3 --inertial-number 0.123456 --cohesion-number 10 -q -o params-bad.h5
+cp params-bad.h5 params-negative.h5
+/usr/bin/python3 -c "
+import h5py
+with h5py.File('params-bad.h5', 'r+') as f:
+    f['parameters'].attrs.modify('inertial_number', b'0.12abcd')  # same length: the same string type
+with h5py.File('params-negative.h5', 'r+') as f:
+    f['parameters'].attrs.modify('cohesion_number', b'-1')
+"
+check parameters-not-a-number 1 "$analyze" rheology params-bad.h5
+expect parameters-not-a-number-says grep -q "give no inertial_number" err.txt
+check parameters-negative-eta 1 "$analyze" rheology params-negative.h5
+expect parameters-negative-eta-says grep -q "eta must be >= 0" err.txt
+"$analyze" clusters keep.h5 >/dev/null 2>fallback.txt
+expect fallback-said grep -q "no steady state to detect.*analysed every frame" fallback.txt
 # An output that is another file of the same run: refused before anything is written, in any
 # spelling (the name, another path to it, a link to a file not made yet), and what was there kept.
 cp run.ini same.ini

@@ -251,6 +251,7 @@ int correlate(int argc, char** argv) {
   report_tail(*reader);
   if (correlation.frames() == 0) throw InputError(reader->source() + ": no frame to correlate");
   const auto s = correlation.summary(vm.count("fit-min") ? fit_min : -1.0);
+  run.say_start();
   if (vm.count("json")) {
     std::cout << correlate_json(s, start.basis, method).str() << "\n";
     return exit_ok;
@@ -303,6 +304,7 @@ int persistence(int argc, char** argv) {
       throw InputError(reader->source() + ": " + e.what());
     }
     const auto s = p.summary(floor);
+    run.say_start();
     if (s.dropped_frames)
       std::cerr << "gs-analyze: note: " << reader->source() << ": left out the last "
                 << s.dropped_frames << " frame(s), off the even time spacing\n";

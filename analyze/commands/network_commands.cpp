@@ -159,6 +159,7 @@ int network(int argc, char** argv) {
     std::cerr << "gs-analyze: note: " << reader->source() << ": friction law " << limit_basis
               << "; the mobilisation is not measured\n";
   const NetworkAnalysis::Summary s = analysis.summary();
+  run.say_start();
   const NetworkRun report{reader->source(), start.basis, limit_basis, without_contacts, normal_only};
   if (vm.count("json"))
     std::cout << network_json(report, analysis, s, vm.count("per-frame") > 0).str() << "\n";

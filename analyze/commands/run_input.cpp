@@ -1,6 +1,7 @@
 #include "run_input.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <optional>
 
@@ -40,6 +41,8 @@ FrameInput::FrameInput(const std::string& path, bool given, double strain) {
     m_start = {observed_rheology(*m_run).steady_strain, "the steady state rheology detects"};
   } catch (const InputError& e) {
     m_start = {-INFINITY, std::string("all frames: no steady state to detect (") + e.what() + ")"};
+    m_note = m_run->source() + ": no steady state to detect (" + e.what() +
+             "): analysed every frame, the start included; --from-strain chooses where to begin";
   }
   // An archive's observables came from its index: its frames are all still to read. A stream
   // was read through for them: its frames come from a second opening.
@@ -58,6 +61,12 @@ Rheology observed_rheology(Run& run) {
     if (!std::isfinite(run.number(field)))
       throw InputError(run.source() + ": its parameters give no " + std::string(key_of(field)) +
                        " (a number): the run cannot be placed on the laws");
+  if (!(run.inertial_number() > 0))
+    throw InputError(run.source() + ": its parameters give inertial_number = " + show(run.inertial_number()) +
+                     ": I must be > 0");
+  if (!(run.cohesion_number() >= 0))
+    throw InputError(run.source() + ": its parameters give cohesion_number = " + show(run.cohesion_number()) +
+                     ": eta must be >= 0");
   Rheology r;
   try {
     r = steady_rheology(o, run.inertial_number(), run.cohesion_number());
@@ -115,6 +124,12 @@ FrictionLimit friction_limit(const Parameters& p, std::optional<double> friction
                         : "unknown (no friction or stiffness in the run's parameters: pass --friction, "
                           "--stiffness, --coulomb-limit)";
   return limit;
+}
+
+void FrameInput::say_start() const {
+  // After the analysis, so that a failure stays one line; the frames then included the
+  // contact-free start, which moves every average.
+  if (!m_note.empty()) std::cerr << "gs-analyze: note: " << m_note << "\n";
 }
 
 }  // namespace gs::analyze

@@ -42,8 +42,12 @@ class FrameInput {
   const AnalysisStart& start() const { return m_start; }
   Run& run() { return *m_run; }
   TrajectoryReader* reader() { return &m_run->reader(); }
+  /// Tells on stderr, when the steady state could not be found, that every frame was analysed
+  /// (a command calls it once its analysis succeeded).
+  void say_start() const;
 
  private:
+  std::string m_note;
   AnalysisStart m_start;
   std::unique_ptr<Run> m_run;
 };

@@ -124,6 +124,7 @@ int clusters(int argc, char** argv) {
     throw InputError(reader->source() + ": no frame at strain >= " + show(start) +
                      (clusters.frames_without_history() ? " with a --duration of history before it" : ""));
   const ClusterSummary summary = clusters.summary();
+  run.say_start();
   const VoidRegions* found_voids = voids ? &regions : nullptr;
   if (vm.count("json"))
     std::cout << clusters_json(reader->source(), clusters, summary, found_voids, vm.count("labels") > 0).str() << "\n";
@@ -176,6 +177,7 @@ int profile(int argc, char** argv) {
   report_tail(*reader);
   if (flow.frames() == 0) throw InputError(reader->source() + ": no frame at strain >= " + show(start));
   flow.finish();
+  run.say_start();
   if (vm.count("json")) {
     std::cout << profile_json(reader->source(), flow, start, rate).str() << "\n";
     return exit_ok;
