@@ -59,10 +59,10 @@ class Progress {
   std::chrono::steady_clock::time_point m_start, m_last;
 };
 
-/// Averages over the second half of the run's samples; gs-analyze rheology detects the steady
-/// state properly and gives error bars.
-void write_summary(const std::string& path, const std::string& journal, std::int64_t steps,
-                   double seconds, std::size_t grains, double final_strain) {
+/// The summary's JSON: averages over the second half of the run's samples (its journal);
+/// gs-analyze rheology detects the steady state properly and gives error bars.
+std::string summary_json(const std::string& journal, std::int64_t steps, double seconds, std::size_t grains,
+                         double final_strain) {
   StreamReader reader(journal);
   std::vector<Observables> samples;
   while (auto r = reader.next())
@@ -85,11 +85,7 @@ void write_summary(const std::string& path, const std::string& journal, std::int
   j["mean_sigma_yy"] = syy;
   j["mean_solid_fraction"] = nu;
   j["mean_effective_friction"] = mu;
-  try {
-    write_text_file(path, j.dump(2) + "\n");  // whole or not at all
-  } catch (const InputError& e) {
-    throw InputError(std::string("--summary: ") + e.what());
-  }
+  return j.dump(2) + "\n";
 }
 
 /// The step intervals of the schedule: at least one step each.
@@ -419,13 +415,20 @@ void run(const RunRequest& request) {
     if (!failure.empty()) out.note_incomplete(failure);
     out.close();
   }
+  std::string summary;
   if (!request.summary.empty() && !to_stdout)
-    write_summary(request.summary, journal, sim->step_count() - first_step, seconds, sim->size(), sim->strain());
-  if (!checkpoint.empty() && failure.empty()) {
-    std::filesystem::remove(checkpoint);
-    if (archive) std::filesystem::remove(journal);
-  } else if (archive) {
-    std::filesystem::remove(journal);
+    summary = summary_json(journal, sim->step_count() - first_step, seconds, sim->size(), sim->strain());
+  // The run is over, ended or diverged: its checkpoint (and an archive's journal, now in the
+  // archive) would only make the next run on this output look killed. What fails after this
+  // point (the summary's file) loses nothing of the run.
+  if (!checkpoint.empty()) std::filesystem::remove(checkpoint);
+  if (archive) std::filesystem::remove(journal);
+  if (!summary.empty()) {
+    try {
+      write_text_file(request.summary, summary);  // whole or not at all
+    } catch (const InputError& e) {
+      throw InputError(std::string("--summary: ") + e.what());
+    }
   }
   if (!failure.empty()) throw InputError(failure + "; every frame up to it is kept in " + output);
 }

@@ -612,6 +612,15 @@ expect full-disk-no-temporaries sh -c '! ls -a | grep -q "^\.fat.*tmp"'
 check full-disk-export-contacts 1 "$analyze" export fat.gs -o /dev/null --contacts /dev/full
 check full-disk-export 1 "$analyze" export fat.gs -o /dev/full
 check full-disk-summary 1 "$sim" -N 150 --strain 0.05 -q -o summary-full.gs --summary /dev/full
+expect summary-fail-no-litter test -e summary-full.gs -a ! -e summary-full.gs.checkpoint
+check summary-fail-then-run 0 "$sim" -N 150 --strain 0.05 -q -o summary-full.gs
+# A run that diverges keeps its frames and leaves no checkpoint or journal behind: the next run
+# on that output is not taken for a killed one.
+"$sim" -N 300 --time-step 0.41 --cohesion-number 50 --strain 2 --checkpoint-every 0.05 -q -o diverged.h5 2>diverged.txt
+expect diverged-run-fails test $? = 1
+expect diverged-run-says grep -q "diverged at step" diverged.txt
+expect diverged-no-litter test -e diverged.h5 -a ! -e diverged.h5.checkpoint -a ! -e diverged.h5.journal
+check diverged-then-run 0 "$sim" -N 150 --strain 0.05 -q -o diverged.h5
 # Stream and text outputs too appear only complete: a failure keeps the file that was there.
 for out in cat.gs tess.gs import.gs export.dump export.contacts export.xyz; do echo "earlier $out" >"kept-$out"; done
 check half-written-cat 1 full "$analyze" cat fat.gs -o kept-cat.gs
