@@ -150,10 +150,18 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
       throw InputError(path + ": dataset " + name + " has shape " + show_shape(actual) +
                        ", expected " + show_shape(expected) + " " + std::string(d.shape));
     h5::Handle type(H5Dget_type(set.get()), H5Tclose, path + ": " + name + ": no type");
-    const bool integer = H5Tget_class(type.get()) == H5T_INTEGER;
-    if (integer != (d.type != Type::float64))
-      throw InputError(path + ": dataset " + name + " should be of type " +
+    // The class exactly: a string or compound dataset is no number, and would otherwise fail
+    // in the read as if damaged.
+    const H5T_class_t found = H5Tget_class(type.get());
+    const H5T_class_t wanted = d.type == Type::float64 ? H5T_FLOAT : H5T_INTEGER;
+    if (found != wanted) {
+      const char* kind = found == H5T_INTEGER  ? "integers"
+                         : found == H5T_FLOAT  ? "floating-point numbers"
+                         : found == H5T_STRING ? "strings"
+                                               : "neither integers nor floating-point numbers";
+      throw InputError(path + ": dataset " + name + " holds " + kind + "; it should be of type " +
                        std::string(schema::type_name(d.type)));
+    }
     open_set(d.path);
   }
   m_grains = grains;

@@ -653,6 +653,17 @@ expect full-disk-run-resumable test -e full-run.h5.checkpoint -a -e full-run.h5.
 : >.fat2.h5.tmp999999
 "$analyze" pack keep.gs -o fat2.h5
 expect stale-temporary-removed test ! -e .fat2.h5.tmp999999
+# A dataset of strings where numbers belong: named as such, not as damaged data.
+cp keep.h5 strings.h5
+/usr/bin/python3 -c "
+import h5py, numpy as np
+with h5py.File('strings.h5', 'r+') as f:
+    n = f['particles/disks/radius'].shape[0]
+    del f['particles/disks/radius']
+    f['particles/disks/radius'] = np.array([b'x'] * n, dtype='S3')
+"
+check string-dataset 1 "$analyze" info strings.h5
+expect string-dataset-says grep -q "radius holds strings; it should be of type float64" err.txt
 # A flipped byte in an archive's data is an error (Fletcher-32 checksums), not a wrong number.
 cp keep.h5 flipped.h5
 /usr/bin/python3 -c "
