@@ -626,6 +626,10 @@ for out in cat.gs tess.gs import.gs export.dump export.contacts export.xyz; do e
 check half-written-cat 1 full "$analyze" cat fat.gs -o kept-cat.gs
 check half-written-tessellate 1 full "$analyze" tessellate fat.gs -o kept-tess.gs
 "$analyze" export fat.gs -o fat.dump --contacts fat.contacts
+# A count the file cannot hold (10^12 atoms) is the file ending early, not out of memory.
+head -20 fat.dump | sed '6s/.*/1000000000000/' >claim.dump
+check import-claimed-count 1 "$analyze" import claim.dump --pressure 1 --shear-rate 0.1 -o claim.h5
+expect import-claimed-count-says grep -q "claim.dump: snapshot 0 (step 0), line 20: the file ends after 9 of 1000000000000 rows" err.txt
 # import -o -: stdout is the stream alone (its report goes to stderr), so that it pipes.
 "$analyze" import fat.dump --contacts fat.contacts --pressure 1 --shear-rate 0.1 -o - 2>import-report.txt | "$analyze" info - >import-piped.txt
 expect import-stdout-is-the-stream grep -q "^complete *yes" import-piped.txt

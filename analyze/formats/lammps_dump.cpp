@@ -206,10 +206,13 @@ void LammpsDumpReader::read_rows(const std::string& header, std::size_t rows, Du
   if (out.columns.empty()) fail("ITEM: " + m_rows + " names no columns");
   const std::size_t width = out.columns.size();
   out.rows = rows;
-  out.values.resize(out.rows * width);
+  // The count is the file's claim: memory grows with the rows actually read (a claim of 10^12
+  // rows in a short file is then "the file ends after ... rows", not out of memory).
+  out.values.clear();
   for (std::size_t r = 0; r < out.rows; ++r) {
     if (!line(text))
       fail("the file ends after " + std::to_string(r) + " of " + std::to_string(rows) + " rows");
+    out.values.resize((r + 1) * width);
     // Parsed in place, token by token: a row is the hot path of a large dump.
     std::string_view rest(text);
     for (std::size_t c = 0; c < width; ++c) {
