@@ -15,10 +15,12 @@ endfunction()
 set(GS_TEST_LIBS gs_lib)
 gs_test(test_box unit test_box.cpp)
 gs_test(test_stream unit test_stream.cpp)
+target_compile_definitions(test_stream PRIVATE GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gs_test(test_archive unit test_archive.cpp)
 target_compile_definitions(test_archive PRIVATE GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set(GS_TEST_LIBS gs_engine)
 gs_test(test_sim unit test_sim.cpp)
+target_compile_definitions(test_sim PRIVATE GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)

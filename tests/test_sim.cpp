@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <fstream>
 #include <iterator>
 
@@ -14,6 +16,7 @@
 #include "fixtures.hpp"
 #include "shares.hpp"
 #include "simulation.hpp"
+#include "stream.hpp"
 
 using namespace gs;
 using namespace gs::sim;
@@ -398,6 +401,25 @@ TEST(Simulation, CheckpointResumesBitForBit) {
   }
   EXPECT_EQ(a.frame(), b.frame());
   EXPECT_EQ(a.observe(), b.observe());
+}
+
+// The corpus's checkpoints (tests/fuzz/corpus/checkpoint, the content after the magic, written by
+// an earlier build), loaded and saved again: the same bytes, so that the one byte codec writes
+// what every killed run's checkpoint holds.
+TEST(Simulation, CorpusCheckpointsSaveToTheSameBytes) {
+  const auto corpus = std::filesystem::path(GS_SOURCE_DIR) / "tests/fuzz/corpus/checkpoint";
+  for (const char* name : {"cohesive_dense.bin", "random_start.bin"}) {
+    std::ifstream in(corpus / name, std::ios::binary);
+    std::string bytes = "GSCKPT05" + std::string((std::istreambuf_iterator<char>(in)), {});
+    const std::uint32_t crc = crc32(bytes.data(), bytes.size());
+    bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+    const std::string path = ::testing::TempDir() + "/gs-corpus.checkpoint", again = path + ".again";
+    std::ofstream(path, std::ios::binary) << bytes;
+    std::vector<std::int64_t> extra;
+    Simulation::load_checkpoint(path, extra).save_checkpoint(again, extra);
+    std::ifstream saved(again, std::ios::binary);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(saved)), {}), bytes) << name;
+  }
 }
 
 TEST(Simulation, ADamagedCheckpointIsAnErrorNeverAnotherRun) {

@@ -167,3 +167,34 @@ TEST(Stream, ARefusedFileIsClosedAgain) {
   for (int k = 0; k < 200; ++k) EXPECT_THROW(StreamReader{path}, InputError);
   EXPECT_EQ(open_files(), before);
 }
+
+// The streams of the committed corpus (tests/fuzz/corpus/stream), written by earlier builds,
+// read and written again: the same bytes, so that the codec walking frame_arrays writes what
+// every saved run holds. Damaged ones (cut.gs) and inputs that are no stream are skipped.
+TEST(Stream, CorpusStreamsRewriteToTheSameBytes) {
+  const auto corpus = std::filesystem::path(GS_SOURCE_DIR) / "tests/fuzz/corpus/stream";
+  test::TempDir dir;
+  int rewritten = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(corpus)) {
+    std::unique_ptr<StreamReader> opened;
+    try {
+      opened = std::make_unique<StreamReader>(entry.path());
+    } catch (const InputError&) {
+      continue;  // a fuzzer's input that is no stream
+    }
+    StreamReader& reader = *opened;
+    std::vector<Record> records = read_all(reader);
+    if (!reader.problem().empty()) continue;
+    const auto copy = dir / entry.path().filename();
+    {
+      StreamWriter writer(copy, reader.parameters());
+      for (const Record& r : records) writer.write(r);
+      writer.close();
+    }
+    std::ifstream a(entry.path(), std::ios::binary), b(copy, std::ios::binary);
+    const std::string original((std::istreambuf_iterator<char>(a)), {}), again((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(original, again) << entry.path();
+    ++rewritten;
+  }
+  EXPECT_GE(rewritten, 3);  // the corpus holds complete streams to rewrite (dense, dilute, tessellated)
+}
