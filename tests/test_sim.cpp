@@ -1,11 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
-
 #include <fstream>
 #include <iterator>
-
-#include <cmath>
 #include <numbers>
 #include <omp.h>
 
