@@ -16,6 +16,7 @@
 #include "archive_types.hpp"
 #include "error.hpp"
 #include "version.hpp"
+#include "whole_output.hpp"
 
 namespace gs {
 
@@ -92,25 +93,12 @@ std::string ArchiveWriter::resolve_target(const std::string& path) {
   // The archive is renamed over its name at the end, which replaces whatever is there: a
   // symlink is followed (the archive goes where it points, the link stays), and a name that
   // is not a regular file (a device, a FIFO, a directory) is refused before anything is made.
-  auto target = std::filesystem::path(path);
-  std::error_code error;
-  if (std::filesystem::is_symlink(std::filesystem::symlink_status(target, error))) {
-    target = std::filesystem::weakly_canonical(target, error);
-    if (error) throw InputError("cannot follow the link " + path + ": " + error.message());
-  }
-  const auto status = std::filesystem::status(target, error);
-  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-    const char* kind = std::filesystem::is_directory(status)      ? "a directory"
-                       : std::filesystem::is_character_file(status) ? "a character device"
-                       : std::filesystem::is_block_file(status)     ? "a block device"
-                       : std::filesystem::is_fifo(status)           ? "a FIFO"
-                       : std::filesystem::is_socket(status)         ? "a socket"
-                                                                    : "not a regular file";
-    throw InputError(path + " is " + std::string(kind) +
+  const OutputTarget target = output_target(path);
+  if (!target.kind.empty())
+    throw InputError(path + " is " + target.kind +
                      ": an archive is written under a temporary name and renamed over its own, which "
                      "would replace it; give a file name (or write a stream, -o NAME.gs or -)");
-  }
-  return target.string();
+  return target.path;
 }
 
 ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& parameters,

@@ -52,28 +52,16 @@ std::optional<Frame> Run::first_frame_from(double strain) const {
 
 std::vector<Observables> Run::all_observables() {
   if (m_archive) return m_archive->observables();
+  std::vector<Observables> samples;
   while (auto record = m_reader->next())
-    if (auto* o = std::get_if<Observables>(&*record)) m_observables.push_back(*o);
-  return m_observables;
+    if (auto* o = std::get_if<Observables>(&*record)) samples.push_back(*o);
+  return samples;
 }
 
 std::optional<Frame> Run::next_frame(double from_strain) {
-  while (auto record = m_reader->next()) {
-    if (auto* o = std::get_if<Observables>(&*record)) {
-      m_observables.push_back(*o);
-      continue;
-    }
-    auto& frame = std::get<Frame>(*record);
-    if (frame.strain >= from_strain) return std::move(frame);
-  }
+  while (auto record = m_reader->next())
+    if (auto* frame = std::get_if<Frame>(&*record); frame && frame->strain >= from_strain) return std::move(*frame);
   return std::nullopt;
-}
-
-std::optional<Record> Run::next() {
-  auto record = m_reader->next();
-  if (record)
-    if (auto* o = std::get_if<Observables>(&*record)) m_observables.push_back(*o);
-  return record;
 }
 
 }  // namespace gs

@@ -57,12 +57,9 @@ class Run {
   /// Every observable sample of the run: an archive's from its index, a stream's by reading it
   /// to the end (frames skipped). What was damaged in the tail is problem().
   std::vector<Observables> all_observables();
-  /// The next frame at `from_strain` or later (observables on the way are kept for
-  /// observables_read()); none at the end.
+  /// The next frame at `from_strain` or later (observables on the way are skipped); none at
+  /// the end.
   std::optional<Frame> next_frame(double from_strain = -INFINITY);
-  /// The next record of any kind.
-  std::optional<Record> next();
-  const std::vector<Observables>& observables_read() const { return m_observables; }
 
   /// Empty when the run ended cleanly; otherwise what was wrong with its tail (a damaged
   /// source, a run that diverged).
@@ -72,7 +69,6 @@ class Run {
  private:
   std::unique_ptr<TrajectoryReader> m_reader;
   const class ArchiveReader* m_archive = nullptr;
-  std::vector<Observables> m_observables;
 };
 
 }  // namespace gs

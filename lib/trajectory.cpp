@@ -9,6 +9,7 @@
 #include "archive.hpp"
 #include "error.hpp"
 #include "stream.hpp"
+#include "whole_output.hpp"
 
 namespace gs {
 
@@ -50,14 +51,6 @@ std::unique_ptr<TrajectoryReader> open_reader(const std::string& path) {
   return std::make_unique<StreamReader>(path);
 }
 
-void refuse_overwriting(const std::string& input, const std::string& output) {
-  if (input == "-" || output == "-") return;
-  struct stat in {}, out {};
-  if (::stat(input.c_str(), &in) != 0 || ::stat(output.c_str(), &out) != 0) return;
-  if (in.st_dev == out.st_dev && in.st_ino == out.st_ino)
-    throw UsageError("the output " + output + " is the input " + input +
-                     ": writing it would destroy what is read; choose another output");
-}
 
 namespace {
 
@@ -66,16 +59,10 @@ namespace {
 bool same_file(const std::string& a, const std::string& b) {
   struct stat sa {}, sb {};
   if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-  // A link is followed even when its target does not exist yet (a writer would create it).
+  // A link is followed as a writer follows it (output_target), also to a file not made yet.
   auto resolved = [](const std::string& name, std::error_code& error) {
-    namespace fs = std::filesystem;
-    fs::path path = fs::absolute(name, error);
-    std::error_code absent;  // a name that does not exist is no link: not an error here
-    for (int hops = 0; hops < 16 && !error && fs::is_symlink(fs::symlink_status(path, absent)); ++hops) {
-      const fs::path target = fs::read_symlink(path, error);
-      path = target.is_absolute() ? target : path.parent_path() / target;
-    }
-    return error ? path : fs::weakly_canonical(path, error);
+    const auto path = std::filesystem::absolute(output_target(name).path, error);
+    return error ? path : std::filesystem::weakly_canonical(path, error);
   };
   std::error_code error;
   const auto ca = resolved(a, error);
@@ -100,6 +87,10 @@ void refuse_same_files(const std::vector<NamedFile>& inputs, const std::vector<N
         throw UsageError("the " + out.role + " " + out.path + " is also the " + outputs[other].role + " " +
                          outputs[other].path + ": one would overwrite the other; choose another");
   }
+}
+
+void refuse_overwriting(const std::string& input, const std::string& output) {
+  refuse_same_files({{"input", input}}, {{"output", output}});
 }
 
 std::unique_ptr<TrajectoryWriter> open_writer(const std::string& path, Format format,

@@ -53,9 +53,7 @@ bool readable_once(const std::string& path);
 
 /// Opens an archive or a stream (detected from its first bytes); "-" is stdin.
 std::unique_ptr<TrajectoryReader> open_reader(const std::string& path);
-/// Throws UsageError when `output` names the same file as `input` (same device and inode, so
-/// also through another path or a link): writing it would destroy what is being read.
-/// "-" and outputs that do not exist yet pass.
+/// refuse_same_files for one input and one output.
 void refuse_overwriting(const std::string& input, const std::string& output);
 
 /// A file a command reads or writes, by its role ("--output", "--summary", "--config").

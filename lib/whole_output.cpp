@@ -9,28 +9,40 @@
 
 namespace gs {
 
-WholeOutput::WholeOutput(const std::string& path) : m_path(path) {
+OutputTarget output_target(const std::string& path) {
   namespace fs = std::filesystem;
+  OutputTarget out{path, "", false};
   fs::path target(path);
-  std::error_code error;
-  if (fs::is_symlink(fs::symlink_status(target, error))) {
-    target = fs::weakly_canonical(target, error);
+  std::error_code absent;  // a name that does not exist is no link, and no node
+  for (int hops = 0; hops < 16 && fs::is_symlink(fs::symlink_status(target, absent)); ++hops) {
+    std::error_code error;
+    const fs::path next = fs::read_symlink(target, error);
     if (error) throw InputError("cannot follow the link " + path + ": " + error.message());
+    target = next.is_absolute() ? next : target.parent_path() / next;
+    out.path = target.lexically_normal().string();
   }
-  const auto status = fs::status(target, error);
-  if (fs::exists(status) && !fs::is_regular_file(status)) {
-    if (fs::is_fifo(status) || fs::is_character_file(status)) {
-      m_direct = true;
-      return;
-    }
-    const char* kind = fs::is_directory(status)    ? "a directory"
-                       : fs::is_block_file(status) ? "a block device"
-                       : fs::is_socket(status)     ? "a socket"
-                                                   : "not a regular file";
-    throw InputError(path + " is " + std::string(kind) + ": give a file name for the output");
+  const auto status = fs::status(target, absent);
+  if (!fs::exists(status) || fs::is_regular_file(status)) return out;
+  out.node = fs::is_fifo(status) || fs::is_character_file(status);
+  out.kind = fs::is_directory(status)        ? "a directory"
+             : fs::is_character_file(status) ? "a character device"
+             : fs::is_block_file(status)     ? "a block device"
+             : fs::is_fifo(status)           ? "a FIFO"
+             : fs::is_socket(status)         ? "a socket"
+                                             : "not a regular file";
+  return out;
+}
+
+WholeOutput::WholeOutput(const std::string& path) : m_path(path) {
+  const OutputTarget target = output_target(path);
+  if (target.node) {
+    m_direct = true;
+    return;
   }
-  m_target = target.string();
-  m_temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
+  if (!target.kind.empty()) throw InputError(path + " is " + target.kind + ": give a file name for the output");
+  m_target = target.path;
+  const std::filesystem::path name(m_target);
+  m_temp = (name.parent_path() / ("." + name.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
 }
 
 WholeOutput::~WholeOutput() {

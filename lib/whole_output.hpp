@@ -7,6 +7,18 @@
 
 namespace gs {
 
+/// Where an output named `path` lands: a symlink followed to its target (also one whose target
+/// does not exist yet: a writer creates it there, and the link stays), else the name itself;
+/// and, when that exists and is not a regular file, what it is ("a FIFO", "a directory", ...),
+/// else empty. Throws InputError for a link that cannot be read. The one rule of every writer's
+/// target (WholeOutput, ArchiveWriter) and of refuse_same_files.
+struct OutputTarget {
+  std::string path;
+  std::string kind;
+  bool node = false;  ///< a FIFO or a character device: written through, never replaced
+};
+OutputTarget output_target(const std::string& path);
+
 /// A regular file, or a name not taken yet, goes through a temporary that commit() renames onto
 /// it (onto a symlink's target: the link stays). A FIFO or a character device (/dev/null, a
 /// terminal) is written directly: it has no "complete", and a rename would replace the node. A

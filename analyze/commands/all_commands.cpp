@@ -276,7 +276,6 @@ int all(int argc, char** argv) {
   refuse_same_files({{"RUN", input}}, outputs);
   std::unique_ptr<TrajectoryWriter> writer;
   if (!o.tessellation_output.empty()) {
-    refuse_overwriting(input, o.tessellation_output);
     writer = open_writer(o.tessellation_output, format_for(o.tessellation_output), run.parameters());
   }
   RunAnalyses analyses(run, observed_rheology(run), o, worker_count(threads));

@@ -243,9 +243,7 @@ int export_frames(int argc, char** argv) {
   long first = 0, last = 0, stride = 1;
   select_frames(input, range, first, last, stride);
   if (stride != 1) throw UsageError("--frames of export takes A:B, no stride; got " + range);
-  refuse_overwriting(input, output);
-  if (!contacts.empty()) refuse_overwriting(input, contacts);
-  refuse_same_files({}, {{"--output", output}, {"--contacts", contacts}});
+  refuse_same_files({{"input", input}}, {{"--output", output}, {"--contacts", contacts}});
   auto reader = open_reader(input);
   // Each file appears under its name only complete (WholeOutput): a failure keeps what was there.
   std::unique_ptr<WholeOutput> whole_file, whole_contacts;

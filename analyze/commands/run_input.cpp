@@ -24,10 +24,6 @@ AnalysisStart given_start(double strain) {
 
 }  // namespace
 
-AnalysisStart analysis_start(const std::string& input, bool given, double strain) {
-  return FrameInput(input, given, strain).start();
-}
-
 FrameInput::FrameInput(const std::string& path, bool given, double strain) {
   if (given) m_start = given_start(strain);
   m_run = std::make_unique<Run>(path);

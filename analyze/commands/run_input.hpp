@@ -30,9 +30,8 @@ struct AnalysisStart {
   double strain = -INFINITY;
   std::string basis;
 };
-AnalysisStart analysis_start(const std::string& input, bool given, double strain);
 
-/// A run opened for a command's frame analysis: where it starts (as analysis_start) and the
+/// A run opened for a command's frame analysis: where it starts (AnalysisStart) and the
 /// run whose frames the command reads. An archive is opened once (its observables come from its
 /// index); a stream file is read through for its steady state and opened again for its frames;
 /// stdin is read once, from its first frame.

@@ -110,14 +110,10 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
   long long count = -1;
   const std::string rows_item = "ITEM: " + m_rows;
   const std::string count_item = "ITEM: NUMBER OF " + m_rows;
-  auto value_line = [&](const char* item) {
-    if (!line(text)) fail(std::string("the file ends after ITEM: ") + item);
-    return split(text);
-  };
   for (;;) {
     if (!starts_with(text, "ITEM:")) fail("expected an ITEM: line; got '" + text.substr(0, 60) + "'");
     if (text == "ITEM: TIMESTEP") {
-      const auto v = value_line("TIMESTEP");
+      const auto v = value_line("TIMESTEP", text);
       if (v.size() != 1 || !number(v[0], out.step) || out.step < 0)
         fail("ITEM: TIMESTEP is not a non-negative integer: '" + text + "'");
       if (out.step <= previous_step)
@@ -126,13 +122,13 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
       m_step = out.step;
       have_step = true;
     } else if (text == "ITEM: TIME") {
-      const auto v = value_line("TIME");
+      const auto v = value_line("TIME", text);
       if (v.size() != 1 || !number(v[0], out.time) || !std::isfinite(out.time))
         fail("ITEM: TIME is not a finite number: '" + text + "'");
     } else if (text == "ITEM: UNITS") {
-      value_line("UNITS");
+      value_line("UNITS", text);
     } else if (text == count_item) {
-      const auto v = value_line(count_item.c_str() + 6);
+      const auto v = value_line(count_item.c_str() + 6, text);
       if (v.size() != 1 || !number(v[0], count) || count < 0)
         fail(count_item + " is not a non-negative integer: '" + text + "'");
     } else if (starts_with(text, "ITEM: BOX BOUNDS")) {
