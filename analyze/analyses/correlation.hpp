@@ -105,6 +105,9 @@ class LocalSolidFractionCorrelation {
   /// "fft", "direct" or "grains"; throws UsageError otherwise.
   static Method parse_method(const std::string& name);
   static const char* method_name(Method method);
+  /// The spacing a method takes by default: d/4 for the grid (docs/accuracy.md, "Correlation",
+  /// grid spacing), d/10 for the grain pairs' distance bins.
+  static double default_spacing(Method method) { return method == Method::grains ? 0.1 : 0.25; }
   /// spacing: the grid spacing (fft, direct) or the distance bin (grains), d. Throws
   /// UsageError as the estimators do.
   LocalSolidFractionCorrelation(Method method, double spacing, double max_radius);

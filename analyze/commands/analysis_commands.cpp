@@ -231,7 +231,7 @@ int correlate(int argc, char** argv) {
     throw UsageError("--fit-min must be >= 0 and finite; got " + show(fit_min));
   FrameInput run(input, vm.count("from-strain") > 0, from_strain);
   const AnalysisStart start = run.start();
-  if (chosen == LocalSolidFractionCorrelation::Method::grains && !vm.count("spacing")) spacing = 0.1;
+  if (!vm.count("spacing")) spacing = LocalSolidFractionCorrelation::default_spacing(chosen);
   TrajectoryReader* reader = run.reader();
   LocalSolidFractionCorrelation correlation(chosen, spacing, max_radius);
   const unsigned workers = worker_count(threads);

@@ -62,8 +62,14 @@ margin 0 is automatic (widened until every cell is verified).)")
 /// LocalSolidFractionCorrelation with its own tessellation, frames one after another.
 class Correlation {
  public:
+  /// spacing NaN: the method's default, as the command takes it.
   Correlation(const std::string& method, double spacing, double max_radius, double margin)
-      : m_correlation(LocalSolidFractionCorrelation::parse_method(method), spacing, max_radius), m_tessellation(margin) {}
+      : m_correlation(LocalSolidFractionCorrelation::parse_method(method),
+                      std::isnan(spacing) ? LocalSolidFractionCorrelation::default_spacing(
+                                                LocalSolidFractionCorrelation::parse_method(method))
+                                          : spacing,
+                      max_radius),
+        m_tessellation(margin) {}
   void accumulate(const Frame& frame) {
     m_correlation.add(m_correlation.terms(frame, [&]() -> const RadicalTessellation& {
       m_tessellation.compute(frame);
@@ -81,9 +87,10 @@ class Correlation {
 void bind_correlation(py::module_& m) {
   py::class_<Correlation>(m, "Correlation", R"(The autocorrelation F(R) of the local solid fraction field,
 frame-averaged and radially averaged (gs-analyze correlate): method 'fft' or 'direct' on a grid
-of the given spacing, or 'grains' over grain pairs (spacing: the distance bin); nu_i from a
+of the given spacing (default d/4), or 'grains' over grain pairs (spacing: the distance bin, default
+d/10), the command's defaults; nu_i from a
 frame's own local_solid_fraction when it has one, else from its tessellation.)")
-      .def(py::init<const std::string&, double, double, double>(), py::arg("method") = "fft", py::arg("spacing") = 0.25,
+      .def(py::init<const std::string&, double, double, double>(), py::arg("method") = "fft", py::arg("spacing") = NAN,
            py::arg("max_radius") = 10.0, py::arg("margin") = 0.0)
       .def("accumulate", &Correlation::accumulate, py::arg("frame"))
       .def_property_readonly("frames", &Correlation::frames)

@@ -92,7 +92,7 @@ def test_tessellation_matches_tessellate(run_path):
 @pytest.mark.parametrize("method", ["fft", "grains"])
 def test_correlation_matches_correlate(run_path, method):
     report = command("correlate", run_path, "--method", method, "--from-strain", START, "--threads", "1")
-    correlation = gs.Correlation(method=method, spacing=0.25 if method == "fft" else 0.1)
+    correlation = gs.Correlation(method=method)  # the command's default spacing for each method
     for frame in frames_from(run_path, START):
         correlation.accumulate(frame)
     summary = correlation.summary()
