@@ -2,6 +2,7 @@
 // and the schema lookups both sides use.
 #include "archive.hpp"
 
+#include <algorithm>
 #include <csignal>
 
 #include <cstring>
@@ -142,7 +143,7 @@ void ArchiveWriter::create_series(Series series) {
     const bool wanted = series == Series::observable
                             ? d.series == Series::observable
                             : d.series == Series::frame || d.series == Series::contact;
-    if (!wanted || (d.optional && !m_has_field)) continue;
+    if (!wanted || (d.optional && !carries(d.path))) continue;
     const std::string path(d.path);
     auto dims = resolve_shape(d.shape, 0, m_fixed.radius.size(), 0, 0);
     dims[0] = 0;
@@ -186,7 +187,7 @@ void ArchiveWriter::create_series(Series series) {
   // H5MD: every element of a series shares the clock's step and time through hard links.
   const std::string clock(series == Series::frame ? schema::frame_clock : schema::observable_clock);
   for (const auto& d : schema::datasets) {
-    if (d.series != series || !d.path.ends_with("/value") || (d.optional && !m_has_field)) continue;
+    if (d.series != series || !d.path.ends_with("/value") || (d.optional && !carries(d.path))) continue;
     const std::string group = parent(d.path);
     if (group == clock) continue;
     for (const char* leaf : {"/step", "/time"})
@@ -231,13 +232,26 @@ void ArchiveWriter::write_rows(Extendible& set, std::string_view path, const voi
   set.rows += rows;
 }
 
+bool ArchiveWriter::carries(std::string_view dataset) const {
+  return std::find(m_optional.begin(), m_optional.end(), dataset) != m_optional.end();
+}
+
+namespace {
+/// What an optional array of a frame is called in a message.
+std::string optional_name(std::string_view dataset) {
+  return dataset.find("image") != std::string_view::npos ? "image counts" : "local solid fraction";
+}
+}  // namespace
+
 void ArchiveWriter::write(const Frame& frame) {
   if (!m_file) throw InputError("write to closed archive " + m_path);
   const hid_t f = m_file.get();
   if (!m_has_frames) {
     for (const FrameArray& a : frame_arrays)
       if (a.fixed) visit_arrays(m_fixed, frame, a, [](auto& kept, const auto& given) { kept = given; });
-    m_has_field = !frame.local_solid_fraction.empty();
+    for (const FrameArray& a : frame_arrays)
+      if (a.optional && !visit_array(frame, a, [](const auto& v) { return v.empty(); }))
+        m_optional.push_back(a.dataset);
     create_series(Series::frame);
     for (const FrameArray& a : frame_arrays) {
       if (!a.fixed) continue;
@@ -267,10 +281,14 @@ void ArchiveWriter::write(const Frame& frame) {
     const std::int64_t zero = 0;
     append("/contacts/offset", &zero, 1);
     m_has_frames = true;
-  } else if (m_has_field != !frame.local_solid_fraction.empty()) {
-    throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
-                     (m_has_field ? " lacks" : " adds") + " the local solid fraction of the first frame");
   } else {
+    for (const FrameArray& a : frame_arrays) {
+      if (!a.optional) continue;
+      const bool has = !visit_array(frame, a, [](const auto& v) { return v.empty(); });
+      if (has != carries(a.dataset))
+        throw InputError(m_path + ": frame at step " + std::to_string(frame.step) + (has ? " adds" : " lacks") +
+                         " the " + optional_name(a.dataset) + " of the first frame");
+    }
     for (const FrameArray& a : frame_arrays)
       if (a.fixed && !visit_arrays(m_fixed, frame, a, [](const auto& kept, const auto& given) { return kept == given; }))
         throw InputError(m_path + ": frame at step " + std::to_string(frame.step) +
@@ -288,7 +306,7 @@ void ArchiveWriter::write(const Frame& frame) {
   const ContactList& c = frame.contacts;
   std::vector<std::uint32_t> pairs(2 * c.size());
   for (const FrameArray& a : frame_arrays) {
-    if (a.fixed || (a.optional && !m_has_field)) continue;
+    if (a.fixed || (a.optional && !carries(a.dataset))) continue;
     visit_array(frame, a, [&](const auto& v) {
       if constexpr (std::is_same_v<typename std::decay_t<decltype(v)>::value_type, std::uint32_t>) {
         if (a.column >= 0) {

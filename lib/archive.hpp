@@ -80,7 +80,9 @@ class ArchiveWriter final : public TrajectoryWriter {
   std::int64_t m_contact_rows = 0;
   bool m_has_frames = false;
   bool m_has_observables = false;
-  bool m_has_field = false;
+  /// The optional datasets the frames carry (FrameArray::optional), set by the first frame.
+  std::vector<std::string_view> m_optional;
+  bool carries(std::string_view dataset) const;
 };
 
 /// Reads an archive, checking the H5MD version and the shape of every dataset against the
@@ -129,7 +131,7 @@ class ArchiveReader final : public TrajectoryReader {
   std::vector<std::int64_t> m_offset;
   Frame m_fixed;  ///< the arrays stored once (FrameArray::fixed), read at open
   std::vector<Observables> m_observables;
-  bool m_has_field = false;
+  std::vector<std::string_view> m_optional;  ///< the optional datasets present
   std::size_t m_next_frame = 0;
   std::size_t m_next_observable = 0;
 };

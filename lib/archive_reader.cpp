@@ -1,4 +1,5 @@
 // The reader of the HDF5 trajectory archive (docs/trajectory-format.md).
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -165,7 +166,8 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     open_set(d.path);
   }
   m_grains = grains;
-  m_has_field = has_frames && h5::exists(f, "/particles/disks/local_solid_fraction/value");
+  for (const FrameArray& a : frame_arrays)
+    if (a.optional && has_frames && h5::exists(f, std::string(a.dataset))) m_optional.push_back(a.dataset);
   auto read_all = [&](std::string_view name, auto& vector, hsize_t count) {
     vector.resize(count * m_sets.at(name).row_values);
     read_rows(name, 0, count, vector.data(), path + ": " + std::string(name));
@@ -241,7 +243,7 @@ Frame ArchiveReader::read_frame(std::size_t index) const {
       visit_arrays(frame, m_fixed, a, [](auto& v, const auto& kept) { v = kept; });
       continue;
     }
-    if (a.optional && !m_has_field) continue;
+    if (a.optional && std::find(m_optional.begin(), m_optional.end(), a.dataset) == m_optional.end()) continue;
     visit_array(frame, a, [&](auto& v) {
       if constexpr (std::is_same_v<typename std::decay_t<decltype(v)>::value_type, std::uint32_t>) {
         if (a.column >= 0) {

@@ -1,6 +1,7 @@
 #include "frame.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "error.hpp"
 
@@ -57,6 +58,13 @@ void Frame::validate() const {
     if (!(local_solid_fraction[k] >= 0) || !std::isfinite(local_solid_fraction[k]))
       throw InputError(where(*this, k) + ": local solid fraction must be finite and >= 0; got " +
                        show(local_solid_fraction[k]));
+  if (!image.empty()) check_size(*this, image.size(), "image");
+  // A grain cannot have crossed the cell more often than a double counts exactly.
+  constexpr std::int64_t most_crossings = std::int64_t{1} << 40;
+  for (std::size_t k = 0; k < image.size(); ++k)
+    if (std::abs(image[k].x) > most_crossings || std::abs(image[k].y) > most_crossings)
+      throw InputError(where(*this, k) + ": image count (" + std::to_string(image[k].x) + ", " +
+                       std::to_string(image[k].y) + ") beyond 2^40 crossings");
   if (!std::isfinite(time) || !std::isfinite(strain))
     throw InputError("frame at step " + std::to_string(step) + ": non-finite time or strain");
   for (std::size_t k = 0; k < size(); ++k) {

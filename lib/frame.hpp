@@ -33,6 +33,17 @@ struct ContactList {
   bool operator==(const ContactList&) const = default;
 };
 
+/// The image counts of a grain (H5MD's `image`): its unwrapped position is
+/// r + x a + y b in the frame's lattice, a = (L, 0), b = (δ, H) (docs/trajectory-format.md,
+/// "Image counts"). Crossing the top boundary adds 1 to y (and the wrap shifts x by −δ, which
+/// y b gives back); the right boundary adds 1 to x; when δ is brought back into [−L/2, L/2) by
+/// −L, x gains y, so that the unwrapped position is continuous in time.
+struct Image {
+  std::int64_t x = 0;
+  std::int64_t y = 0;
+  bool operator==(const Image&) const = default;
+};
+
 /// One configuration of N grains in a Lees–Edwards box at a given step.
 /// Invariants checked by validate(): all arrays have N entries; positions are inside the primary
 /// cell; radii and masses are positive; every value is finite; contacts have i < j < N.
@@ -51,6 +62,15 @@ struct Frame {
   /// Optional per-grain local solid fraction ν_i from a radical tessellation (empty when the
   /// frame has not been tessellated; otherwise N entries, 0 for hidden grains).
   std::vector<double> local_solid_fraction;
+  /// Optional per-grain image counts (empty when the run or the engine that wrote it did not
+  /// track them; otherwise N entries).
+  std::vector<Image> image;
+  /// The unwrapped position of grain k (needs image counts).
+  Vec2 unwrapped(std::size_t k) const {
+    const Vec2 r = position[k];
+    const double ix = static_cast<double>(image[k].x), iy = static_cast<double>(image[k].y);
+    return {r.x + ix * box.length() + iy * box.offset(), r.y + iy * box.height()};
+  }
 
   std::size_t size() const { return position.size(); }
   /// Throws InputError naming the first offending particle, field and value.
@@ -73,18 +93,22 @@ struct MemberOwner<T C::*> {
 /// is a new row here and in the schema.
 struct FrameArray {
   using Member = std::variant<std::vector<Vec2> Frame::*, std::vector<double> Frame::*,
-                              std::vector<std::int64_t> Frame::*, std::vector<std::uint32_t> ContactList::*,
+                              std::vector<std::int64_t> Frame::*, std::vector<Image> Frame::*,
+                              std::vector<std::uint32_t> ContactList::*,
                               std::vector<double> ContactList::*>;
   std::string_view dataset;
   int column;
   Member member;
   bool fixed;     ///< the same in every frame of a run: an archive stores it once ([N])
-  bool optional;  ///< empty, or a row per grain (ν_i of a tessellated run)
-  bool per_contact() const { return member.index() >= 3; }
+  bool optional;  ///< empty, or a row per grain (ν_i of a tessellated run, image counts)
+  /// The stream minor version that added the array (docs/trajectory-format.md): a stream of an
+  /// older minor version has no record of it.
+  unsigned since_minor = 0;
+  bool per_contact() const { return member.index() >= 4; }
 };
 
 // clang-format off
-inline constexpr std::array<FrameArray, 12> frame_arrays{{
+inline constexpr std::array<FrameArray, 13> frame_arrays{{
   {"/particles/disks/position/value",         -1, &Frame::position,         false, false},
   {"/particles/disks/velocity/value",         -1, &Frame::velocity,         false, false},
   {"/particles/disks/angular_velocity/value", -1, &Frame::angular_velocity, false, false},
@@ -97,6 +121,7 @@ inline constexpr std::array<FrameArray, 12> frame_arrays{{
   {"/contacts/tangential_force",              -1, &ContactList::tangential_force, false, false},
   {"/contacts/overlap",                       -1, &ContactList::overlap,          false, false},
   {"/particles/disks/local_solid_fraction/value", -1, &Frame::local_solid_fraction, false, true},
+  {"/particles/disks/image/value",            -1, &Frame::image,            false, true, 1},
 }};
 // clang-format on
 

@@ -30,7 +30,7 @@ inline constexpr std::string_view frame_clock = "/particles/disks/position";
 inline constexpr std::string_view observable_clock = "/observables/pressure";
 
 // clang-format off
-inline constexpr std::array<Dataset, 26> datasets{{
+inline constexpr std::array<Dataset, 27> datasets{{
   {"/particles/disks/position/step",  Type::int64,   "[F]",       "1",         Series::frame, "step of each frame; the frame clock"},
   {"/particles/disks/position/time",  Type::float64, "[F]",       "sqrt(m/P)", Series::frame, "time of each frame"},
   {"/particles/disks/position/value", Type::float64, "[F][N][2]", "d",         Series::frame, "centre, in the primary cell [0,L) x [0,H)"},
@@ -40,6 +40,7 @@ inline constexpr std::array<Dataset, 26> datasets{{
   {"/particles/disks/box/lees_edwards_offset/value", Type::float64, "[F]", "d", Series::frame, "delta in [-L/2, L/2)"},
   {"/particles/disks/box/strain/value", Type::float64, "[F]",      "1",         Series::frame, "cumulative shear strain"},
   {"/particles/disks/local_solid_fraction/value", Type::float64, "[F][N]", "1", Series::frame, "nu_i of the radical tessellation (tessellated runs only)", true},
+  {"/particles/disks/image/value",    Type::int64,   "[F][N][2]", "1",         Series::frame, "image counts: unwrapped centre = position + x a + y b", true},
   {"/particles/disks/radius",         Type::float64, "[N]",       "d",         Series::fixed, "radius"},
   {"/particles/disks/mass",           Type::float64, "[N]",       "m",         Series::fixed, "mass"},
   {"/particles/disks/id",             Type::int64,   "[N]",       "1",         Series::fixed, "grain identifier"},

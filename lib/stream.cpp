@@ -49,7 +49,8 @@ void encode(const Frame& f, std::vector<unsigned char>& buffer) {
   }
 }
 
-Frame decode_frame(const std::vector<unsigned char>& buffer) {
+/// A frame record of a stream of minor version `minor`: the arrays added after it are absent.
+Frame decode_frame(const std::vector<unsigned char>& buffer, std::uint32_t minor) {
   ByteReader in(buffer, "frame record");
   Frame f;
   f.step = in.get<std::int64_t>();
@@ -67,6 +68,7 @@ Frame decode_frame(const std::vector<unsigned char>& buffer) {
   std::uint64_t c = 0;
   bool contacts_counted = false;
   for (const FrameArray& a : frame_arrays) {
+    if (a.since_minor > minor) continue;
     if (a.per_contact() && !contacts_counted) {
       c = in.get<std::uint64_t>();
       contacts_counted = true;
@@ -74,7 +76,9 @@ Frame decode_frame(const std::vector<unsigned char>& buffer) {
     std::uint64_t count = a.per_contact() ? c : n;
     if (a.optional) {
       count = in.get<std::uint64_t>();
-      if (count != 0 && count != n) throw InputError("frame record has a local solid fraction of bad length");
+      if (count != 0 && count != n)
+        throw InputError(std::string("frame record has an optional array (") + std::string(a.dataset) + ") of " +
+                         std::to_string(count) + " rows for " + std::to_string(n) + " grains");
     }
     visit_array(f, a, [&](auto& v) { in.get_vector(v, count); });
   }
@@ -159,6 +163,10 @@ void StreamWriter::start(const std::string& path, const Parameters& parameters, 
     StreamReader existing(path);
     while (existing.next()) {
     }
+    if (existing.minor_version() != stream_minor_version)
+      throw InputError(path + ": a stream of minor version " + std::to_string(existing.minor_version()) +
+                       ", to which this build (version " + std::to_string(stream_minor_version) +
+                       ") cannot append records");
     m_records = existing.record_count();
     return;
   }
@@ -262,6 +270,7 @@ void StreamReader::read_header() {
     throw InputError(m_name + ": stream major version " + std::to_string(version[0]) +
                      " is not supported (this build reads version " +
                      std::to_string(stream_major_version) + ")");
+  m_minor = version[1];
   m_good_bytes = 16;
   RecordTag tag;
   if (read_record(tag, m_payload) != Got::record || tag != RecordTag::parameters)
@@ -359,7 +368,7 @@ std::optional<Record> StreamReader::next() {
     try {
       switch (tag) {
         case RecordTag::frame: {
-          Frame frame = decode_frame(m_payload);
+          Frame frame = decode_frame(m_payload, m_minor);
           frame.validate();  // damage behind a correct checksum (a faulty writer) is named here
           return frame;
         }

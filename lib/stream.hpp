@@ -19,7 +19,9 @@
 namespace gs {
 
 inline constexpr std::uint32_t stream_major_version = 1;
-inline constexpr std::uint32_t stream_minor_version = 0;
+/// Minor version 1 added the image counts (an optional array after ν_i); version 0 streams
+/// read as frames without them.
+inline constexpr std::uint32_t stream_minor_version = 1;
 inline constexpr char stream_magic[8] = {'G', 'S', 'S', 'T', 'R', 'M', '\r', '\n'};
 
 enum class RecordTag : std::uint32_t { parameters = 1, frame = 2, observables = 3, end = 0x454e44 };
@@ -82,6 +84,8 @@ class StreamReader final : public TrajectoryReader {
   std::uint64_t record_count() const { return m_records; }
   /// Bytes from the start of the file to the end of the last complete record read.
   std::uint64_t good_bytes() const { return m_good_bytes; }
+  /// The stream's minor version (which optional arrays its frame records carry).
+  std::uint32_t minor_version() const { return m_minor; }
 
  private:
   enum class Got { record, end, damaged };
@@ -97,6 +101,7 @@ class StreamReader final : public TrajectoryReader {
   bool m_done = false;
   std::uint64_t m_records = 0;
   std::uint64_t m_good_bytes = 0;
+  std::uint32_t m_minor = 0;
   std::vector<unsigned char> m_payload;
 };
 

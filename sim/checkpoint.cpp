@@ -25,7 +25,8 @@ namespace {
 // 03's content, so that a damaged checkpoint is an error rather than another run; the
 // arithmetic of the force pass changed in 02 and 03, the pressure control's in 05). Checkpoints
 // of other versions are refused.
-constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '5'};
+// Version 06: 05 with the grains' image counts after the extra values.
+constexpr char checkpoint_magic[8] = {'G', 'S', 'C', 'K', 'P', 'T', '0', '6'};
 
 /// The checkpoint's values through the one byte codec (lib/bytes.hpp): host values, and vectors
 /// and strings after their length as a u64.
@@ -58,7 +59,8 @@ void validate_state(const Grains& g, const Box& box, const std::string& path) {
   auto bad = [&](const std::string& what) { throw InputError(path + ": corrupt checkpoint (" + what + ")"); };
   if (n == 0) bad("no grains");
   if (g.velocity.size() != n || g.force.size() != n || g.omega.size() != n || g.torque.size() != n ||
-      g.radius.size() != n || g.mass.size() != n || g.id.size() != n || g.original.size() != n)
+      g.radius.size() != n || g.mass.size() != n || g.id.size() != n || g.original.size() != n ||
+      g.image.size() != n)
     bad("per-grain arrays of different lengths");
   std::vector<bool> seen(n, false);
   for (std::size_t k = 0; k < n; ++k) {
@@ -110,6 +112,7 @@ class CheckpointCodec {
     out.put(s.m_kinetic_before);
     out.put(s.m_rate_gain);
     out.put(extra);
+    out.put(g.image);
   }
 
   static Simulation load(Binary& in, const std::string& path, std::vector<std::int64_t>& extra) {
@@ -147,6 +150,7 @@ class CheckpointCodec {
     in.get(s.m_kinetic_before);
     in.get(s.m_rate_gain);
     in.get(extra);
+    in.get(g.image);
     if (pair_j.size() != pair_i.size() || pair_xi.size() != pair_i.size() || pair_h.size() != pair_i.size() ||
         stress.size() != 4 || contact_stress.size() != 4)
       throw InputError(path + ": corrupt checkpoint");

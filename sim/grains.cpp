@@ -27,6 +27,7 @@ void Grains::permute(const std::vector<std::uint32_t>& order, double dt) {
   apply(mass);
   apply(inertia);
   apply(id);
+  apply(image);
   apply(original);
   std::vector<GrainView> old;
   if (view.size() == order.size()) old.swap(view);  // at the start there are no views yet

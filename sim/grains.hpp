@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "frame.hpp"
 #include "vec2.hpp"
 
 namespace gs::sim {
@@ -34,6 +35,7 @@ struct Grains {
   std::vector<double> omega, torque, radius, mass;
   std::vector<Inertia> inertia;
   std::vector<std::int64_t> id;
+  std::vector<Image> image;  ///< image counts (Frame::image), kept by the drift's wrap
   std::vector<std::uint32_t> original;
   std::vector<GrainView> view;
 

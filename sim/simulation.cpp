@@ -31,6 +31,8 @@ Simulation::Simulation(const SimParameters& parameters, const Frame& start) : m_
   m_grains.radius = start.radius;
   m_grains.mass = start.mass;
   m_grains.id = start.id;
+  // A start frame's image counts continue (a run from another run's frame); none is a start.
+  m_grains.image = start.image.empty() ? std::vector<Image>(start.size()) : start.image;
   m_grains.original.resize(start.size());
   for (std::size_t k = 0; k < start.size(); ++k) m_grains.original[k] = static_cast<std::uint32_t>(k);
   initialise_derived();
@@ -258,6 +260,7 @@ Frame Simulation::frame() const {
   f.radius = m_grains.original_order(m_grains.radius);
   f.mass = m_grains.original_order(m_grains.mass);
   f.id = m_grains.original_order(m_grains.id);
+  f.image = m_grains.original_order(m_grains.image);
   // Contacts in original indices, i < j, sorted. Swapping i and j flips n and t together, so
   // f_n and the tangential component keep their values.
   struct Row { std::uint32_t i, j; std::size_t p; };

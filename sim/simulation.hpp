@@ -122,14 +122,18 @@ class Simulation {
     close_and_open,  ///< close, then open the next step into `next` as drift() does
   };
   /// What opening a step from the current cell into `to` needs, alike for every grain.
-  struct Opening { double dt, half_dt, rate, scale, shift, jump, new_height; };
+  /// offset_wraps: the multiples of L by which `to` brought δ back into [−L/2, L/2) (the
+  /// image counts' x gains offset_wraps × their y, docs/trajectory-format.md).
+  struct Opening { double dt, half_dt, rate, scale, shift, jump, new_height; std::int64_t offset_wraps; };
   Opening opening(const Box& to) const;
   /// Opens a step for one grain whose velocity, ω and position at the end of the last step
   /// are v, w and r: the half kick, the affine dilation of the cell (and the mean shear flow
   /// with it), the drift and the Lees–Edwards wrap; writes its view.
   static void open_grain(const Opening& o, const Box& cell, Vec2 v, double w, Vec2 r,
                          double radius, Vec2 kick, double spin, GrainView& view, Vec2& displacement,
-                         Moves& largest);
+                         Image& image, Moves& largest);
+  /// The image counts of grains [first, last) when δ wraps in the step `o` opens.
+  void follow_offset_wrap(const Opening& o, std::size_t first, std::size_t last);
   /// Opening half kick and drift of grains [first, last) into `box`; returns their largest
   /// displacements. Opens the first step of an advance.
   Moves drift(std::size_t first, std::size_t last, const Box& box);

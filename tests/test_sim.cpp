@@ -408,7 +408,7 @@ TEST(Simulation, CorpusCheckpointsSaveToTheSameBytes) {
   const auto corpus = std::filesystem::path(GS_SOURCE_DIR) / "tests/fuzz/corpus/checkpoint";
   for (const char* name : {"cohesive_dense.bin", "random_start.bin"}) {
     std::ifstream in(corpus / name, std::ios::binary);
-    std::string bytes = "GSCKPT05" + std::string((std::istreambuf_iterator<char>(in)), {});
+    std::string bytes = "GSCKPT06" + std::string((std::istreambuf_iterator<char>(in)), {});
     const std::uint32_t crc = crc32(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
     const std::string path = ::testing::TempDir() + "/gs-corpus.checkpoint", again = path + ".again";
@@ -565,4 +565,46 @@ TEST(Simulation, ThePressureLoopGainIsTheDashpotsResponseOfAHandBuiltContact) {
     const double expected = along_y ? g_n * r * r / (p.pressure_damping * 36.0) : 0.0;
     EXPECT_NEAR(s.pressure_loop_gain(), expected, 1e-12) << (along_y ? "along y" : "along x");
   }
+}
+
+// Image counts (Frame::image, docs/trajectory-format.md "Image counts"): the unwrapped centres
+// r + i_x a + i_y b move continuously and with the mean flow, through grains crossing every
+// boundary and δ wrapping from L/2 to −L/2, and the compaction of the start.
+TEST(Simulation, ImageCountsUnwrapContinuously) {
+  SimParameters p;
+  p.grains = 200;
+  p.inertial_number = 0.3;
+  Simulation s(p);
+  Frame before = s.frame();
+  ASSERT_EQ(before.image.size(), before.size());
+  int offset_wraps = 0;
+  double largest = 0.0;
+  std::set<std::int64_t> crossed_x, crossed_y;
+  const double rate = p.inertial_number;  // γ̇ = I in units of √(P/m)
+  while (s.strain() < 10.0) {
+    s.advance(100);
+    const Frame after = s.frame();
+    const double L = after.box.length(), h0 = before.box.height(), h1 = after.box.height();
+    // The offset's change unwrapped: δ grows by γ̇ H dt, far less than L/2 in 100 steps.
+    const double predicted = rate * 0.5 * (h0 + h1) * (after.time - before.time);
+    double change = after.box.offset() - before.box.offset();
+    const double wraps = std::nearbyint((predicted - change) / L);
+    change += wraps * L;
+    if (wraps != 0) ++offset_wraps;
+    for (std::size_t k = 0; k < after.size(); ++k) {
+      const Vec2 r0 = before.unwrapped(k), r1 = after.unwrapped(k);
+      // The affine map of the cell between the two frames (the engine's mean flow
+      // u_x = γ̇ (y − H/2) and the dilation about y = 0), then what is left.
+      const Vec2 affine{r0.x + (r0.y / h0 - 0.5) * change, r0.y * h1 / h0};
+      largest = std::max(largest, std::sqrt(norm2(r1 - affine)));
+      if (after.image[k].x != before.image[k].x) crossed_x.insert(after.id[k]);
+      if (after.image[k].y != before.image[k].y) crossed_y.insert(after.id[k]);
+    }
+    before = after;
+  }
+  EXPECT_GE(offset_wraps, 2);          // δ wrapped: i_x followed i_y
+  EXPECT_GE(crossed_x.size(), 10u);    // grains crossed the sides
+  EXPECT_GE(crossed_y.size(), 10u);    // and the top or bottom
+  EXPECT_LT(largest, 0.5);             // no unwrapped centre jumps by a lattice vector (≥ L, H)
+  EXPECT_GT(largest, 0.0);
 }

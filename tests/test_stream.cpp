@@ -169,12 +169,23 @@ TEST(Stream, ARefusedFileIsClosedAgain) {
 }
 
 // The streams of the committed corpus (tests/fuzz/corpus/stream), written by earlier builds,
-// read and written again: the same bytes, so that the codec walking frame_arrays writes what
-// every saved run holds. Damaged ones (cut.gs) and inputs that are no stream are skipped.
+// read and written again: the same bytes for a stream of this minor version, so that the codec
+// walking frame_arrays writes what every saved run holds; a stream of an older minor version
+// (no image counts) reads to the same records, whose rewrite then rewrites to the same bytes.
+// Damaged ones (cut.gs) and inputs that are no stream are skipped.
 TEST(Stream, CorpusStreamsRewriteToTheSameBytes) {
   const auto corpus = std::filesystem::path(GS_SOURCE_DIR) / "tests/fuzz/corpus/stream";
   test::TempDir dir;
-  int rewritten = 0;
+  int rewritten = 0, older = 0, with_images = 0;
+  const auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  const auto rewrite = [](StreamReader& reader, const std::vector<Record>& records, const std::filesystem::path& to) {
+    StreamWriter writer(to, reader.parameters());
+    for (const Record& r : records) writer.write(r);
+    writer.close();
+  };
   for (const auto& entry : std::filesystem::directory_iterator(corpus)) {
     std::unique_ptr<StreamReader> opened;
     try {
@@ -186,15 +197,22 @@ TEST(Stream, CorpusStreamsRewriteToTheSameBytes) {
     std::vector<Record> records = read_all(reader);
     if (!reader.problem().empty()) continue;
     const auto copy = dir / entry.path().filename();
-    {
-      StreamWriter writer(copy, reader.parameters());
-      for (const Record& r : records) writer.write(r);
-      writer.close();
+    rewrite(reader, records, copy);
+    if (reader.minor_version() == stream_minor_version) {
+      EXPECT_EQ(slurp(entry.path()), slurp(copy)) << entry.path();
+      for (const Record& r : records)
+        if (const Frame* f = std::get_if<Frame>(&r); f && !f->image.empty()) ++with_images;
+    } else {
+      ++older;
+      StreamReader again(copy);
+      EXPECT_EQ(read_all(again), records) << entry.path();
+      const auto twice = dir / ("twice-" + entry.path().filename().string());
+      rewrite(again, records, twice);
+      EXPECT_EQ(slurp(copy), slurp(twice)) << entry.path();
     }
-    std::ifstream a(entry.path(), std::ios::binary), b(copy, std::ios::binary);
-    const std::string original((std::istreambuf_iterator<char>(a)), {}), again((std::istreambuf_iterator<char>(b)), {});
-    EXPECT_EQ(original, again) << entry.path();
     ++rewritten;
   }
-  EXPECT_GE(rewritten, 3);  // the corpus holds complete streams to rewrite (dense, dilute, tessellated)
+  EXPECT_GE(older, 3);        // dense, dilute and tessellated streams of minor version 0
+  EXPECT_GE(with_images, 1);  // a stream of this version whose frames carry image counts
+EXPECT_GE(rewritten, 3);  // the corpus holds complete streams to rewrite (dense, dilute, tessellated)
 }

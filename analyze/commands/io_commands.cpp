@@ -51,6 +51,7 @@ int info(int argc, char** argv) {
   long frames = 0, samples = 0;
   std::size_t grains = 0, min_contacts = 0, max_contacts = 0, total_contacts = 0;
   double t0 = NAN, t1 = NAN, g0 = NAN, g1 = NAN, h0 = NAN, h1 = NAN, length = NAN;
+  bool images = false;
   while (auto record = reader->next()) {
     if (const auto* frame = std::get_if<Frame>(&*record)) {
       const std::size_t c = frame->contacts.size();
@@ -61,6 +62,7 @@ int info(int argc, char** argv) {
         h0 = frame->box.height();
         length = frame->box.length();
         min_contacts = max_contacts = c;
+        images = !frame->image.empty();
       }
       t1 = frame->time;
       g1 = frame->strain;
@@ -93,6 +95,7 @@ int info(int argc, char** argv) {
                                                  .integer("min", static_cast<long long>(min_contacts))
                                                  .number("mean", mean_contacts)
                                                  .integer("max", static_cast<long long>(max_contacts)))
+               .boolean("image_counts", images)
                .boolean("complete", reader->problem().empty())
                .object("parameters", parameters)
                .str()
@@ -109,6 +112,7 @@ int info(int argc, char** argv) {
       out << "strain              " << g0 << " .. " << g1 << "\n";
       out << "contacts per frame  min " << min_contacts << ", mean " << mean_contacts << ", max "
           << max_contacts << "\n";
+      out << "image counts        " << (images ? "yes" : "no (positions wrapped; motion needs them)") << "\n";
     }
     out << "complete            " << (reader->problem().empty() ? "yes" : "no: " + reader->problem())
         << "\n";

@@ -250,15 +250,22 @@ void lammps_header(std::ostream& out, const Frame& frame, const char* count, std
 /// One frame as a LAMMPS dump custom snapshot: ids from 1 (LAMMPS refuses id 0), the local
 /// solid fraction when the frame was tessellated.
 void write_lammps(std::ostream& out, const Frame& frame, bool time) {
-  const bool nu = !frame.local_solid_fraction.empty();
+  const bool nu = !frame.local_solid_fraction.empty(), images = !frame.image.empty();
   lammps_header(out, frame, "ATOMS", frame.size(), time);
-  out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz" << (nu ? " local_solid_fraction\n" : "\n");
+  out << "ITEM: ATOMS id type x y z vx vy vz radius mass omegaz" << (nu ? " local_solid_fraction" : "")
+      << (images ? " ix iy xu yu\n" : "\n");
   for (std::size_t k = 0; k < frame.size(); ++k) {
     const Vec2 r = frame.box.in_parallelogram(frame.position[k]);
     out << frame.id[k] + 1 << " 1 " << r.x << " " << r.y << " 0 " << frame.velocity[k].x << " "
         << frame.velocity[k].y << " 0 " << frame.radius[k] << " " << frame.mass[k] << " "
         << frame.angular_velocity[k];
     if (nu) out << " " << frame.local_solid_fraction[k];
+    if (images) {
+      // The counts of the parallelogram's image of the centre: the same unwrapped centre.
+      const ImageShift moved = frame.box.shift_between(frame.position[k], r);
+      const Vec2 u = frame.unwrapped(k);
+      out << " " << frame.image[k].x - moved.col << " " << frame.image[k].y - moved.row << " " << u.x << " " << u.y;
+    }
     out << "\n";
   }
 }

@@ -22,7 +22,10 @@ namespace {
 /// Where the per-atom quantities are in an atom dump's columns (-1: absent).
 struct AtomColumns {
   int id = -1, x = -1, y = -1, z = -1, vx = -1, vy = -1, size = -1, mass = -1, omega = -1, nu = -1;
+  /// Image counts: LAMMPS's ix iy, or unwrapped centres xu yu beside x y.
+  int ix = -1, iy = -1, xu = -1, yu = -1;
   bool scaled = false;    ///< xs ys: fractions of the cell's vectors
+  bool unwrapped = false;  ///< x y are xu yu (or xsu ysu): unwrapped centres, no x y given
   bool diameter = false;  ///< `size` is a diameter, not a radius
 
   explicit AtomColumns(const DumpSnapshot& s, const std::string& where) {
@@ -47,6 +50,14 @@ struct AtomColumns {
       x = required({"xs", "xsu"}, "x position");
       y = required({"ys", "ysu"}, "y position");
       scaled = true;
+    }
+    unwrapped = s.columns[x] == "xu" || s.columns[x] == "xsu";
+    ix = first_of({"ix"});
+    iy = first_of({"iy"});
+    if ((ix < 0) != (iy < 0)) throw InputError(where + ": image counts need both ix and iy columns");
+    if (!unwrapped) {
+      xu = first_of({"xu"});
+      yu = first_of({"yu"});
     }
     z = first_of({"z", "zu", "zs", "zsu"});
     vx = required({"vx"}, "velocity");
@@ -295,6 +306,8 @@ class Importer {
     f.mass.resize(s.rows);
     f.id.resize(s.rows);
     if (c.nu >= 0) f.local_solid_fraction.resize(s.rows);
+    const bool images = c.unwrapped || c.ix >= 0 || (c.xu >= 0 && c.yu >= 0);
+    if (images) f.image.resize(s.rows);
     const double height = s.yhi - s.ylo;
     for (std::size_t k = 0; k < s.rows; ++k) {
       const std::size_t r = order[k];
@@ -305,10 +318,18 @@ class Importer {
       auto atom = [&] { return where + ": atom id " + show(id); };  // for messages only
       Vec2 p = c.scaled ? Vec2{s.at(r, c.x) * (s.xhi - s.xlo) + s.at(r, c.y) * s.xy, s.at(r, c.y) * height}
                         : Vec2{s.at(r, c.x) - s.xlo, s.at(r, c.y) - s.ylo};
-      p = p * (1.0 / l);
       if (!is_finite(p)) throw InputError(atom() + ": position is not finite");
+      Image image;
+      if (images) image = lammps_image(s, r, p, atom);
+      p = p * (1.0 / l);
       Vec2 v{s.at(r, c.vx) / velocity, s.at(r, c.vy) / velocity};
-      v.x -= f.box.wrap(p).y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
+      const Crossings crossed = f.box.wrap(p);
+      v.x -= crossed.y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
+      if (images) {
+        // LAMMPS counts in its lattice b = (xy, H); ours is b = (δ, H), δ = xy − n L.
+        const auto n = static_cast<std::int64_t>(std::nearbyint((s.xy - f.box.offset() * l) / (s.xhi - s.xlo)));
+        f.image[k] = {image.x + n * image.y + crossed.x, image.y + crossed.y};
+      }
       f.position[k] = p;
       f.velocity[k] = v;
       f.angular_velocity[k] = c.omega >= 0 ? s.at(r, c.omega) * m_units.time : 0.0;
@@ -320,6 +341,32 @@ class Importer {
         throw InputError(atom() + ": z = " + show(s.at(r, c.z)) + " where the first atom has " +
                          show(s.at(order[0], c.z)) + ": not a 2D dump");
     }
+  }
+
+  /// The LAMMPS image counts of row r, whose centre relative to (xlo, ylo) is p: from ix iy,
+  /// from xu yu beside x y, or, for unwrapped centres alone, by bringing p into LAMMPS's
+  /// parallelogram cell (p is moved there).
+  template <class Atom>
+  Image lammps_image(const DumpSnapshot& s, std::size_t r, Vec2& p, const Atom& atom) const {
+    const AtomColumns& c = *m_columns;
+    const double length = s.xhi - s.xlo, height = s.yhi - s.ylo;
+    auto count = [&](double value, const char* name) {
+      if (!(std::abs(value) < 1e12) || value != std::floor(value))
+        throw InputError(atom() + ": image count " + name + " = " + show(value) + " is not an integer");
+      return static_cast<std::int64_t>(value);
+    };
+    if (c.unwrapped) {
+      const double iy = std::floor(p.y / height);
+      p.y -= iy * height;
+      p.x -= iy * s.xy;
+      const double ix = std::floor((p.x - p.y * s.xy / height) / length);
+      p.x -= ix * length;
+      return {count(ix, "from xu"), count(iy, "from yu")};
+    }
+    if (c.ix >= 0) return {count(s.at(r, c.ix), "ix"), count(s.at(r, c.iy), "iy")};
+    const double iy = std::nearbyint((s.at(r, c.yu) - s.at(r, c.y)) / height);
+    const double ix = std::nearbyint((s.at(r, c.xu) - s.at(r, c.x) - iy * s.xy) / length);
+    return {count(ix, "from xu - x"), count(iy, "from yu - y")};
   }
 
   /// A later snapshot holds the first one's atoms with their radii.

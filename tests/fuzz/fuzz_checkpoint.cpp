@@ -13,7 +13,7 @@
 #include "stream.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string bytes = "GSCKPT05";
+  std::string bytes = "GSCKPT06";
   bytes.append(reinterpret_cast<const char*>(data), size);
   const std::uint32_t crc = gs::crc32(bytes.data(), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
