@@ -14,6 +14,7 @@ add_library(gs_analyses STATIC
   analyze/analyses/clusters.cpp
   analyze/analyses/profile.cpp
   analyze/analyses/network.cpp
+  analyze/analyses/motion.cpp
 )
 target_include_directories(gs_analyses PUBLIC analyze/analyses)
 target_link_libraries(gs_analyses PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX)
@@ -34,6 +35,7 @@ add_library(gs_commands STATIC
   analyze/commands/analysis_commands.cpp
   analyze/commands/structure_commands.cpp
   analyze/commands/network_commands.cpp
+  analyze/commands/motion_commands.cpp
   analyze/commands/all_commands.cpp
 )
 target_include_directories(gs_commands PUBLIC analyze/commands)

@@ -16,6 +16,7 @@ int persistence(int argc, char** argv);
 int clusters(int argc, char** argv);
 int profile(int argc, char** argv);
 int network(int argc, char** argv);
+int motion(int argc, char** argv);
 int all(int argc, char** argv);
 
 }  // namespace gs::analyze

@@ -59,6 +59,45 @@ Json persistence_json(const std::string& source, const ContactPersistence::Summa
       .object("persistence_strain", fit_json(s.fit));
 }
 
+Json motion_json(const std::string& source, const GrainMotion::Summary& s, const std::string& frames_from) {
+  const auto count = [](std::size_t v) { return static_cast<long long>(v); };
+  return Json()
+      .text("source", source)
+      .integer("frames", count(s.frames))
+      .integer("grains", count(s.grains))
+      .number("from_strain", s.from_strain)
+      .text("frames_from", frames_from)
+      .number("frame_interval", s.frame_interval)
+      .text("affine_flow", s.flow)
+      .boolean("image_counts_reconstructed", s.reconstructed)
+      .number("largest_step", s.largest_step)
+      .array("strain_lag", s.lags)
+      .array("msd_y", s.msd_y)
+      .array("msd_x", s.msd_x)
+      .object("diffusion", Json()
+                               .number("D_yy", s.diffusion)
+                               .number("error", s.diffusion_error)
+                               .number("fit_from", s.fit_from)
+                               .number("fit_to", s.fit_to)
+                               .integer("lags", count(s.fit_lags))
+                               .integer("origins", count(s.origins))
+                               .integer("blocks", count(s.diffusion_blocks)))
+      .object("d2min", Json()
+                           .number("window", s.window)
+                           .number("cutoff", s.cutoff)
+                           .integer("windows", count(s.windows))
+                           .integer("residuals", count(s.residuals))
+                           .integer("skipped", count(s.skipped))
+                           .number("mean", s.d2min_mean)
+                           .number("median", s.d2min_median)
+                           .number("p90", s.d2min_p90)
+                           .array("histogram_edges", s.histogram_edges)
+                           .array("histogram", s.histogram)
+                           .array("r", s.distances)
+                           .array("correlation", s.correlation)
+                           .object("correlation_length", fit_json(s.correlation_fit)));
+}
+
 Json profile_json(const std::string& source, const FlowProfile& flow, double start, double rate) {
   const FlowProfile::Summary p = flow.summary();
   return Json()

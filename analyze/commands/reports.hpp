@@ -7,6 +7,7 @@
 #include "clusters.hpp"
 #include "correlation.hpp"
 #include "json.hpp"
+#include "motion.hpp"
 #include "network.hpp"
 #include "persistence.hpp"
 #include "profile.hpp"
@@ -27,6 +28,7 @@ Json correlate_json(const LocalSolidFractionCorrelation::Summary& s, const std::
                     const std::string& method);
 /// One run of `persistence --json` (its "runs" array).
 Json persistence_json(const std::string& source, const ContactPersistence::Summary& s, const std::string& frames_from);
+Json motion_json(const std::string& source, const GrainMotion::Summary& s, const std::string& frames_from);
 Json profile_json(const std::string& source, const FlowProfile& flow, double start, double rate);
 /// With `labels`, the last frame's cluster (and void) of each grain; regions null without voids.
 Json clusters_json(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,
