@@ -8,6 +8,7 @@
 #include "error.hpp"
 #include "frame_observables.hpp"
 #include "laws.hpp"
+#include "motion.hpp"
 #include "persistence.hpp"
 #include "rheology.hpp"
 #include "run_parameters.hpp"
@@ -265,7 +266,90 @@ and the verdict.)")
 
 }  // namespace
 
+/// gs-analyze motion as one object: the frames' unwrapped centres and the analysis over them.
+struct MotionAnalysis {
+  UnwrappedFrames frames;
+  GrainMotion motion;
+};
+
+py::dict motion_summary(const GrainMotion::Summary& s) {
+  py::dict d;
+  d["frames"] = s.frames;
+  d["grains"] = s.grains;
+  d["from_strain"] = s.from_strain;
+  d["frame_interval"] = s.frame_interval;
+  d["affine_flow"] = s.flow;
+  d["image_counts_reconstructed"] = s.reconstructed;
+  d["largest_step"] = s.largest_step;
+  d["strain_lag"] = to_numpy(s.lags);
+  d["msd_y"] = to_numpy(s.msd_y);
+  d["msd_x"] = to_numpy(s.msd_x);
+  py::dict diffusion;
+  diffusion["D_yy"] = s.diffusion;
+  diffusion["error"] = s.diffusion_error;
+  diffusion["fit_from"] = s.fit_from;
+  diffusion["fit_to"] = s.fit_to;
+  diffusion["lags"] = s.fit_lags;
+  diffusion["origins"] = s.origins;
+  diffusion["blocks"] = s.diffusion_blocks;
+  d["diffusion"] = diffusion;
+  py::dict q;
+  q["window"] = s.window;
+  q["cutoff"] = s.cutoff;
+  q["windows"] = s.windows;
+  q["residuals"] = s.residuals;
+  q["skipped"] = s.skipped;
+  q["mean"] = s.d2min_mean;
+  q["median"] = s.d2min_median;
+  q["p90"] = s.d2min_p90;
+  q["histogram_edges"] = to_numpy(s.histogram_edges);
+  q["histogram"] = to_numpy(s.histogram);
+  q["r"] = to_numpy(s.distances);
+  q["correlation"] = to_numpy(s.correlation);
+  q["correlation_length"] = fit(s.correlation_fit);
+  d["d2min"] = q;
+  return d;
+}
+
+void bind_motion(py::module_& m) {
+  py::class_<MotionAnalysis>(m, "Motion", R"(How grains move (gs-analyze motion, docs/motion.md): accumulate(frame) in
+increasing strain, compute(), then summary() (MSD, D_yy, D2min as the command's JSON) and
+d2min(window) (every grain's D2min of a window, NaN where it has none).)")
+      .def(py::init([](const std::string& affine, double max_lag, double fit_from, double fit_to, double origin_every,
+                       double window, double cutoff, double reach, double bin) {
+             GrainMotion::Options o;
+             o.flow = parse_affine_flow(affine);
+             o.max_lag = max_lag;
+             o.fit_from = fit_from;
+             o.fit_to = fit_to;
+             o.origin_every = origin_every;
+             o.window = window;
+             o.cutoff = cutoff;
+             o.reach = reach;
+             o.bin = bin;
+             return MotionAnalysis{UnwrappedFrames{}, GrainMotion(o)};
+           }),
+           py::arg("affine") = "imposed", py::arg("max_lag") = 5.0, py::arg("fit_from") = 1.0, py::arg("fit_to") = 5.0,
+           py::arg("origin_every") = 0.0, py::arg("window") = 0.1, py::arg("cutoff") = 2.5, py::arg("reach") = 10.0,
+           py::arg("bin") = 0.25)
+      .def("accumulate", [](MotionAnalysis& a, const Frame& f) { a.frames.add(f); }, py::arg("frame"))
+      .def("compute", [](MotionAnalysis& a) -> MotionAnalysis& {
+        a.motion.compute(a.frames);
+        return a;
+      }, py::return_value_policy::reference_internal)
+      .def("summary", [](const MotionAnalysis& a) { return motion_summary(a.motion.summary()); })
+      .def_property_readonly("windows", [](const MotionAnalysis& a) { return a.motion.window_residuals().size(); })
+      .def("d2min", [](const MotionAnalysis& a, std::size_t w) {
+        if (w >= a.motion.window_residuals().size())
+          throw py::index_error("window " + std::to_string(w) + " of " + std::to_string(a.motion.window_residuals().size()));
+        std::vector<double> v;
+        for (const auto& r : a.motion.window_residuals()[w]) v.push_back(r.d2min);
+        return to_numpy(v);
+      }, py::arg("window"));
+}
+
 void bind_analyses(py::module_& m) {
+  bind_motion(m);
   bind_tessellation(m);
   bind_correlation(m);
   bind_persistence(m);

@@ -157,6 +157,24 @@ masses, ids, and the contacts (i < j indices, f_n, f_t, overlap h). Arrays are c
         if (f.local_solid_fraction.empty()) return py::none();
         return to_numpy(f.local_solid_fraction);
       })
+      .def_property_readonly("image", [](const Frame& f) -> py::object {
+        // (N, 2) image counts, docs/trajectory-format.md "Image counts"; None when not tracked.
+        if (f.image.empty()) return py::none();
+        py::array_t<std::int64_t> out({static_cast<py::ssize_t>(f.size()), py::ssize_t{2}});
+        auto view = out.mutable_unchecked<2>();
+        for (std::size_t k = 0; k < f.size(); ++k) {
+          view(k, 0) = f.image[k].x;
+          view(k, 1) = f.image[k].y;
+        }
+        return out;
+      })
+      .def_property_readonly("unwrapped", [](const Frame& f) -> py::object {
+        // (N, 2) unwrapped centres r + i_x a + i_y b; None without image counts.
+        if (f.image.empty()) return py::none();
+        std::vector<Vec2> u(f.size());
+        for (std::size_t k = 0; k < f.size(); ++k) u[k] = f.unwrapped(k);
+        return to_numpy(u);
+      })
       .def("__repr__", [](const Frame& f) {
         return "Frame(step=" + std::to_string(f.step) + ", strain=" + brief(f.strain) + ", grains=" +
                std::to_string(f.size()) + ", contacts=" + std::to_string(f.contacts.size()) + ")";

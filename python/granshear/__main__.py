@@ -17,6 +17,8 @@ COMMANDS = {
     # pipeline steps of the workflows
     "merge": ("granshear.steps.merge_analysis", "merge one run's analysis reports into one JSON"),
     "reduce": ("granshear.steps.reduce_campaign", "reduce a campaign's runs and reports to reduced.h5"),
+    "reduce-motion": ("granshear.steps.reduce_motion", "reduce a campaign's motion reports to motion.h5"),
+    "motion": ("granshear.figures.motion", "diffusion and D2min of the campaign; the figures of docs/motion.md"),
     "scan-point": ("granshear.steps.scan_point", "one point of the accuracy scans"),
     "correlation-scan": ("granshear.steps.correlation_scan", "the correlation-length accuracy scan"),
     "margin-scan": ("granshear.steps.margin_scan", "the tessellation margin scan"),

@@ -116,6 +116,27 @@ def test_persistence_matches_persistence(run_path):
     assert not summary["too_coarse"]  # frames every 0.1, as P(D) needs
 
 
+def test_motion_matches_motion(run_path):
+    options = ("--max-lag", 2, "--fit-from", 0.5, "--fit-to", 2)
+    report = command("motion", run_path, "--from-strain", START, *options)
+    motion = gs.Motion(max_lag=2, fit_from=0.5, fit_to=2)
+    for frame in frames_from(run_path, START):
+        motion.accumulate(frame)
+    summary = motion.compute().summary()
+    assert summary["frames"] == report["frames"]
+    assert list(summary["msd_y"]) == report["msd_y"] and list(summary["msd_x"]) == report["msd_x"]
+    for key in ("D_yy", "error", "fit_from", "fit_to", "origins"):
+        assert same(summary["diffusion"][key], report["diffusion"][key])
+    assert same(summary["d2min"]["median"], report["d2min"]["median"])
+    assert list(summary["d2min"]["histogram"]) == report["d2min"]["histogram"]
+    # The unwrapped centres are the frame's image counts applied to its lattice.
+    frame = gs.Run(run_path).frame(10)
+    L, delta, H = frame.box.length, frame.box.offset, frame.box.height
+    expected = frame.position + frame.image[:, :1] * [L, 0.0] + frame.image[:, 1:] * [delta, H]
+    assert np.array_equal(frame.unwrapped, expected)
+    assert summary["diffusion"]["D_yy"] > 0 and len(motion.d2min(0)) == len(frame)
+
+
 def test_rheology_profile_and_laws_match_the_commands(run_path):
     report = command("rheology", run_path)
     run = gs.Run(run_path)
