@@ -168,9 +168,10 @@ void GrainMotion::compute(const UnwrappedFrames& frames) {
 void GrainMotion::mean_square(const UnwrappedFrames& frames, std::size_t used) {
   Summary& s = m_summary;
   const double interval = s.frame_interval;
-  const std::size_t max_lag = std::min(used - 1, static_cast<std::size_t>(std::floor(m_o.max_lag / interval + 1e-9)));
-  const auto lag_from = static_cast<std::size_t>(std::ceil(m_o.fit_from / interval - 1e-9));
-  const auto lag_to = static_cast<std::size_t>(std::floor(m_o.fit_to / interval + 1e-9));
+  const std::size_t max_lag = std::min(used - 1, static_cast<std::size_t>(std::floor(m_o.max_lag / interval + 1e-3)));
+  // Frame strains are steps apart (1.0001 frame intervals is one): lags to 10⁻³ of one.
+  const auto lag_from = static_cast<std::size_t>(std::ceil(m_o.fit_from / interval - 1e-3));
+  const auto lag_to = static_cast<std::size_t>(std::floor(m_o.fit_to / interval + 1e-3));
   const std::size_t fit_from = std::max<std::size_t>(lag_from, 1);
   if (lag_to > max_lag || lag_to < fit_from + 2)
     throw InputError("frames every " + show(interval) + " of strain over " + show(interval * (used - 1)) +
@@ -249,6 +250,12 @@ void GrainMotion::mean_square(const UnwrappedFrames& frames, std::size_t used) {
   s.fit_from = fit_from * interval;
   s.fit_to = lag_to * interval;
   s.fit_lags = lag_to - fit_from + 1;
+  // How straight MSD_y is over the fit range: the slope of its second half over its first's.
+  const auto slope = [&](std::size_t from, std::size_t to) {
+    return (s.msd_y[to] - s.msd_y[from]) / (s.lags[to] - s.lags[from]);
+  };
+  const std::size_t middle = (fit_from + lag_to) / 2;
+  s.diffusion_linearity = slope(middle, lag_to) / slope(fit_from, middle);
   s.origins = per_origin.size();
 }
 

@@ -109,6 +109,9 @@ class GrainMotion {
     /// scatter of the means over `diffusion_blocks` segments of origins 2 fit_to long.
     double diffusion = NAN, diffusion_error = NAN;
     std::size_t diffusion_blocks = 0;
+    /// MSD_y's slope over the second half of the fit range over that of the first: 1 where the
+    /// motion is diffusive, above 1 while it is still super-diffusive.
+    double diffusion_linearity = NAN;
     double fit_from = NAN, fit_to = NAN;
     std::size_t fit_lags = 0, origins = 0;
     /// D²min over windows of `window` strain (non-overlapping), each grain of each window.

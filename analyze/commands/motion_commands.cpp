@@ -1,5 +1,7 @@
 // gs-analyze motion (docs/motion.md): mean-square displacements about the mean flow, D_yy and
 // D²min of a run's frames.
+#include <omp.h>
+
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -7,6 +9,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "error.hpp"
+#include "frame_pipeline.hpp"
 #include "motion.hpp"
 #include "options.hpp"
 #include "reports.hpp"
@@ -43,6 +46,7 @@ int motion(int argc, char** argv) {
   po::options_description options("options");
   std::string input, flow = "imposed", grains_out;
   double from_strain = -INFINITY;
+  long threads = 0;
   GrainMotion::Options o;
   options.add_options()("input", po::value(&input)->required(), "run ('-' = stdin)")(
       "from-strain", po::value(&from_strain),
@@ -57,6 +61,7 @@ int motion(int argc, char** argv) {
       "cutoff", po::value(&o.cutoff), "D2min neighbours: centres closer than this, d (default 2.5)")(
       "reach", po::value(&o.reach), "D2min spatial correlation up to this distance, d (default 10)")(
       "bin", po::value(&o.bin), "its bin width, d (default 0.25)")(
+      "threads", po::value(&threads)->default_value(0), "time origins and windows at once (0: every core)")(
       "grain-values", po::value(&grains_out), "write every grain's D2min of every window to this file")(
       "json", "print JSON");
   po::positional_options_description positional;
@@ -71,6 +76,7 @@ int motion(int argc, char** argv) {
              options, positional, vm))
     return exit_ok;
   o.flow = parse_affine_flow(flow);
+  omp_set_num_threads(static_cast<int>(worker_count(threads)));
   GrainMotion motion(o);  // options checked before the run is read
   if (!grains_out.empty()) refuse_overwriting(input, grains_out);
   FrameInput run(input, vm.count("from-strain") > 0, from_strain);
@@ -100,6 +106,11 @@ int motion(int argc, char** argv) {
     std::cerr << "gs-analyze: warning: " << reader->source() << ": D_yy from " << s.origins
               << " time origin(s) and one segment of " << brief(2 * s.fit_to)
               << " strain: no error bar (a run longer than " << brief(2 * s.fit_to) << " beyond the fit range gives one)\n";
+  if (std::abs(s.diffusion_linearity - 1) > 0.2)
+    std::cerr << "gs-analyze: warning: " << reader->source() << ": MSD_y is not straight over the fit range "
+              << brief(s.fit_from) << " .. " << brief(s.fit_to) << " (the slope of its second half is "
+              << brief(s.diffusion_linearity) << " times its first's): D_yy is not yet diffusive there; "
+              << "a later --fit-from and --fit-to (and a longer run) move into the diffusive range\n";
   if (!grains_out.empty()) write_text_file(grains_out, grain_values(frames, motion));
   if (vm.count("json")) {
     std::cout << motion_json(reader->source(), s, run.start().basis).str() << "\n";

@@ -292,6 +292,7 @@ py::dict motion_summary(const GrainMotion::Summary& s) {
   diffusion["lags"] = s.fit_lags;
   diffusion["origins"] = s.origins;
   diffusion["blocks"] = s.diffusion_blocks;
+  diffusion["linearity"] = s.diffusion_linearity;
   d["diffusion"] = diffusion;
   py::dict q;
   q["window"] = s.window;

@@ -26,6 +26,7 @@ def store_motion(g, m):
     g.attrs["D_yy"] = [number(d["D_yy"]), number(d["error"])]
     g.attrs["fit_range"] = [d["fit_from"], d["fit_to"]]
     g.attrs["origins"] = d["origins"]
+    g.attrs["linearity"] = number(d["linearity"])
     for key in ("frames", "from_strain", "frame_interval", "affine_flow", "image_counts_reconstructed"):
         g.attrs[key] = number(m[key])
     g["strain_lag"] = np.array(m["strain_lag"], dtype=float)
@@ -78,7 +79,7 @@ def main(argv=None):
             rows = last_window(values)
             run = granshear.Run(run_path)
             frame = next(f for f in (run.frame(k) for k in range(run.frame_count - 1, -1, -1))
-                         if abs(f.strain - rows[0, 0]) < 1e-9)
+                         if abs(f.strain - rows[0, 0]) < 1e-6 * max(1.0, abs(rows[0, 0])))
             order = np.argsort(frame.id)
             radius = frame.radius[order][np.searchsorted(frame.id[order], rows[:, 1].astype(np.int64))]
             s = maps.create_group(name)
