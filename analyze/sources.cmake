@@ -15,6 +15,7 @@ add_library(gs_analyses STATIC
   analyze/analyses/profile.cpp
   analyze/analyses/network.cpp
   analyze/analyses/motion.cpp
+  analyze/analyses/fields.cpp
 )
 target_include_directories(gs_analyses PUBLIC analyze/analyses)
 target_link_libraries(gs_analyses PUBLIC gs_lib CGAL::CGAL PkgConfig::FFTW3 OpenMP::OpenMP_CXX)
@@ -36,6 +37,7 @@ add_library(gs_commands STATIC
   analyze/commands/structure_commands.cpp
   analyze/commands/network_commands.cpp
   analyze/commands/motion_commands.cpp
+  analyze/commands/fields_commands.cpp
   analyze/commands/all_commands.cpp
 )
 target_include_directories(gs_commands PUBLIC analyze/commands)

@@ -149,6 +149,25 @@ void write_int_scalar_attribute(hid_t loc, const std::string& name, int value) {
   check(H5Awrite(attr.get(), H5T_NATIVE_INT, &value), "cannot write attribute " + name);
 }
 
+void write_double_scalar_attribute(hid_t loc, const std::string& name, double value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "cannot create space");
+  Handle attr(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "cannot create attribute " + name);
+  check(H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value), "cannot write attribute " + name);
+}
+
+void write_double_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims, const double* data) {
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+               path + ": cannot create dataspace");
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "cannot create link properties");
+  check(H5Pset_create_intermediate_group(lcpl.get(), 1), "cannot set intermediate groups");
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "cannot create dataset properties");
+  check(H5Pset_obj_track_times(dcpl.get(), 0), path + ": cannot disable times");
+  Handle set(H5Dcreate2(loc, path.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+             H5Dclose, "cannot create dataset " + path);
+  check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot write " + path);
+}
+
 std::string read_string_attribute(hid_t loc, const std::string& name) {
   Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "missing attribute " + name);
   Handle type(H5Aget_type(attr.get()), H5Tclose, "cannot get type of attribute " + name);

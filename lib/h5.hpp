@@ -66,6 +66,9 @@ void write_string_array_attribute(hid_t loc, const std::string& name,
 void write_int_attribute(hid_t loc, const std::string& name, const std::vector<int>& values);
 /// A scalar integer attribute (dataspace H5S_SCALAR, as H5MD's box `dimension`).
 void write_int_scalar_attribute(hid_t loc, const std::string& name, int value);
+void write_double_scalar_attribute(hid_t loc, const std::string& name, double value);
+/// A whole dataset of doubles of shape `dims` (intermediate groups created).
+void write_double_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims, const double* data);
 std::string read_string_attribute(hid_t loc, const std::string& name);
 std::vector<int> read_int_attribute(hid_t loc, const std::string& name);
 /// Names of all attributes of loc, in creation order.

@@ -40,6 +40,7 @@ gs_test(test_structure unit test_structure.cpp)
 gs_test(test_laws unit test_laws.cpp)
 gs_test(test_pipeline unit test_pipeline.cpp)
 gs_test(test_motion unit test_motion.cpp)
+gs_test(test_fields unit test_fields.cpp)
 
 # The fuzz targets (tests/fuzz/; tests/fuzz/run_fuzz.sh builds them with libFuzzer and fuzzes):
 # here each runs over its committed corpus, as a unit test, without a fuzzing compiler.
@@ -127,6 +128,6 @@ endif()
 # gs-analyze all: its reports the bytes of the commands' (one read per run).
 add_test(NAME integration.all COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/all_test.sh $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(integration.all PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
-# gs-analyze motion: the MSD against LAMMPS's compute msd, reconstruction, one-line refusals.
+# gs-analyze motion and fields: the MSD against LAMMPS compute msd, reconstruction, maps read by h5py, refusals.
 add_test(NAME integration.motion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_test.sh $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(integration.motion PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

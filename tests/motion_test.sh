@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# gs-analyze motion on a run as users make it (docs/motion.md): the MSD of the raw unwrapped
+# gs-analyze motion and fields on a run as users make it (docs/motion.md): the MSD of the raw unwrapped
 # centres against LAMMPS's compute msd over our export (its ix iy; skipped without lmp), an
 # archive without image counts reconstructed to the same D_yy and said so, and one-line errors
 # for runs too sparse in frames and bad options.
@@ -100,6 +100,29 @@ one_line_error short-run 1 "fit range" "$analyze" motion run.h5 --fit-to 20 --ma
 one_line_error bad-cutoff 2 "cutoff must be a positive number; got -1" "$analyze" motion run.h5 --cutoff -1
 one_line_error bad-affine 2 "'sideways' is not imposed" "$analyze" motion run.h5 --affine sideways
 one_line_error big-cutoff 1 "not below half the cell" "$analyze" motion run.h5 --cutoff 50
+
+# gs-analyze fields: the maps read back with h5py; their mean solid fraction is the frames' mean
+# ν (the kernels are normalised on the grid), and the stress maps average to the frames' σ.
+"$analyze" fields run.h5 --from-strain 0 -o fields.h5 --json >fields.json
+expect fields-h5py /usr/bin/python3 -c "
+import json, sys, h5py, numpy as np
+with h5py.File('fields.h5') as f, h5py.File('run.h5') as r:
+    nu = f['fields/solid_fraction'][:]
+    contact = f['fields/contact_stress'][:]
+    ny, nx = nu.shape
+    edges = r['particles/disks/box/edges/value'][:]
+    area = np.pi * (r['particles/disks/radius'][:] ** 2).sum()
+    frames_nu = (area / (edges[:, 0, 0] * edges[:, 1, 1])).mean()
+    ok = contact.shape == (ny, nx, 2, 2) and f['fields/velocity'].shape == (ny, nx, 2)
+    ok = ok and abs(nu.mean() - frames_nu) < 1e-12 and f['fields'].attrs['integral_error'] < 1e-12
+    report = json.load(open('fields.json'))
+    ok = ok and abs(report['mean_solid_fraction'] - nu.mean()) < 1e-14 and report['nx'] == nx
+print('fields: mean nu', nu.mean(), 'frames', frames_nu)
+sys.exit(0 if ok else 1)"
+one_line_error fields-width 2 "width must be a positive number; got -1" "$analyze" fields run.h5 -o f2.h5 --width -1
+one_line_error fields-wide 1 "not below half the cell" "$analyze" fields run.h5 -o f2.h5 --width 50
+one_line_error fields-onto-input 2 "is the input run.h5" "$analyze" fields run.h5 -o run.h5
+expect fields-input-kept test -s run.h5
 
 echo "motion: $passed passed, $failed failed"
 [ $failed -eq 0 ]

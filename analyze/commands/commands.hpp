@@ -17,6 +17,7 @@ int clusters(int argc, char** argv);
 int profile(int argc, char** argv);
 int network(int argc, char** argv);
 int motion(int argc, char** argv);
+int fields(int argc, char** argv);
 int all(int argc, char** argv);
 
 }  // namespace gs::analyze

@@ -28,6 +28,7 @@ constexpr Command commands[] = {
     {"correlate", gs::analyze::correlate, "autocorrelation F(R) of the nu field and L_c"},
     {"persistence", gs::analyze::persistence, "contact persistence P(D) and D_p"},
     {"clusters", gs::analyze::clusters, "clusters of the contact network and voids, percolation, lifetimes"},
+    {"fields", gs::analyze::fields, "coarse-grained maps of nu, velocity and stress (Goldhirsch's kernels)"},
     {"motion", gs::analyze::motion, "mean-square displacement, D_yy and D2min from unwrapped centres"},
     {"profile", gs::analyze::profile, "profiles across the cell and the flow state (homogeneous, band, fracture)"},
     {"network", gs::analyze::network, "the contact network behind the stress: stress parts, anisotropies, forces, friction, g(r)"},

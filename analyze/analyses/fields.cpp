@@ -1,0 +1,275 @@
+#include "fields.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+#include "error.hpp"
+
+namespace gs::analyze {
+
+Kernel parse_kernel(const std::string& name) {
+  if (name == "gaussian") return Kernel::gaussian;
+  if (name == "lucy") return Kernel::lucy;
+  throw UsageError("--kernel: '" + name + "' is not gaussian or lucy");
+}
+
+const char* kernel_name(Kernel k) { return k == Kernel::gaussian ? "gaussian" : "lucy"; }
+
+void CoarseGrainedFields::Sums::reset(std::size_t nodes) {
+  for (auto* v : {&nu, &rho, &px, &py}) v->assign(nodes, 0.0);
+  for (int c = 0; c < 4; ++c) {
+    kinetic[c].assign(nodes, 0.0);
+    contact[c].assign(nodes, 0.0);
+  }
+}
+
+void CoarseGrainedFields::Sums::add(const Sums& o) {
+  const auto plus = [](std::vector<double>& a, const std::vector<double>& b) {
+    for (std::size_t k = 0; k < a.size(); ++k) a[k] += b[k];
+  };
+  plus(nu, o.nu);
+  plus(rho, o.rho);
+  plus(px, o.px);
+  plus(py, o.py);
+  for (int c = 0; c < 4; ++c) {
+    plus(kinetic[c], o.kinetic[c]);
+    plus(contact[c], o.contact[c]);
+  }
+}
+
+CoarseGrainedFields::CoarseGrainedFields(double shear_rate, Options o) : m_rate(shear_rate), m_o(o) {
+  if (!(shear_rate > 0) || !std::isfinite(shear_rate))
+    throw UsageError("fields need a positive shear rate; got " + show(shear_rate));
+  if (!(o.width > 0) || !std::isfinite(o.width)) throw UsageError("--width must be a positive number; got " + show(o.width));
+  if (o.spacing == 0) m_o.spacing = 0.5 * o.width;
+  if (!(m_o.spacing > 0) || !std::isfinite(m_o.spacing))
+    throw UsageError("--spacing must be a positive number (0: width/2); got " + show(o.spacing));
+  m_too_coarse = m_o.spacing > 0.5 * o.width * (1 + 1e-9);
+}
+
+namespace {
+
+/// The nodes a point reaches and its normalised kernel weights (Σ weight ΔA = 1).
+struct Reach {
+  std::vector<std::size_t> node;
+  std::vector<double> weight;
+};
+
+class Grid {
+ public:
+  Grid(const Box& box, std::size_t nx, std::size_t ny, Kernel kernel, double width)
+      : m_box(box), m_nx(nx), m_ny(ny), m_dx(box.length() / nx), m_dy(box.height() / ny), m_kernel(kernel),
+        m_width(width), m_reach(kernel == Kernel::gaussian ? 3 * width : width) {}
+  double node_area() const { return m_dx * m_dy; }
+  double reach() const { return m_reach; }
+
+  /// Fills `out` for point p (in the primary cell, or near it: a branch's far end); false
+  /// when no node lies within the reach.
+  bool reach_from(Vec2 p, Reach& out) const {
+    out.node.clear();
+    out.weight.clear();
+    double sum = 0;
+    const double r2 = m_reach * m_reach;
+    // Each node is reached through one image of p at most (the reach is below half a side).
+    for (int row = -1; row <= 1; ++row) {
+      const Vec2 q = m_box.image(p, {0, row});
+      const long b0 = static_cast<long>(std::ceil((q.y - m_reach) / m_dy - 0.5));
+      const long b1 = static_cast<long>(std::floor((q.y + m_reach) / m_dy - 0.5));
+      for (long b = std::max(0L, b0); b <= std::min(static_cast<long>(m_ny) - 1, b1); ++b) {
+        const double dy = (b + 0.5) * m_dy - q.y;
+        for (int col = -1; col <= 1; ++col) {
+          const double x = q.x + col * m_box.length();
+          const long a0 = static_cast<long>(std::ceil((x - m_reach) / m_dx - 0.5));
+          const long a1 = static_cast<long>(std::floor((x + m_reach) / m_dx - 0.5));
+          for (long a = std::max(0L, a0); a <= std::min(static_cast<long>(m_nx) - 1, a1); ++a) {
+            const double dx = (a + 0.5) * m_dx - x, d2 = dx * dx + dy * dy;
+            if (d2 > r2) continue;
+            const double w = phi(std::sqrt(d2));
+            if (!(w > 0)) continue;
+            out.node.push_back(static_cast<std::size_t>(b) * m_nx + static_cast<std::size_t>(a));
+            out.weight.push_back(w);
+            sum += w;
+          }
+        }
+      }
+    }
+    if (!(sum > 0)) return false;
+    const double scale = 1.0 / (sum * node_area());
+    for (double& w : out.weight) w *= scale;
+    return true;
+  }
+
+ private:
+  double phi(double r) const {
+    if (m_kernel == Kernel::gaussian) return std::exp(-0.5 * r * r / (m_width * m_width));
+    const double s = r / m_width;
+    return s >= 1 ? 0.0 : (1 + 3 * s) * (1 - s) * (1 - s) * (1 - s);
+  }
+  const Box& m_box;
+  std::size_t m_nx, m_ny;
+  double m_dx, m_dy;
+  Kernel m_kernel;
+  double m_width, m_reach;
+};
+
+/// Chunks of a frame's grains and contacts summed apart and then in order: the maps are the
+/// same bits for any number of threads.
+constexpr std::size_t chunks = 8;
+
+}  // namespace
+
+double CoarseGrainedFields::integral_error(const Frame& frame, const Sums& sums, double dA) const {
+  // The maps integrate to the cell's totals: their largest relative difference.
+  const Box& box = frame.box;
+  const std::size_t n = frame.size(), c = frame.contacts.size();
+  const auto integral = [&](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s * dA;
+  };
+  double area = 0, mass = 0, kin[4] = {0, 0, 0, 0}, con[4] = {0, 0, 0, 0};
+  for (std::size_t k = 0; k < n; ++k) {
+    area += std::numbers::pi * frame.radius[k] * frame.radius[k];
+    mass += frame.mass[k];
+    const Vec2 p = frame.position[k], v = frame.velocity[k];
+    const Vec2 dv{v.x - m_rate * (p.y - 0.5 * box.height()), v.y};
+    const double t[4] = {dv.x * dv.x, dv.x * dv.y, dv.y * dv.x, dv.y * dv.y};
+    for (int q = 0; q < 4; ++q) kin[q] += frame.mass[k] * t[q];
+  }
+  for (std::size_t e = 0; e < c; ++e) {
+    const ContactList& cl = frame.contacts;
+    const Vec2 dr = box.minimum_image(frame.position[cl.j[e]] - frame.position[cl.i[e]]);
+    const double length = norm(dr);
+    if (!(length > 0)) continue;
+    const Vec2 nrm = (1.0 / length) * dr;
+    const Vec2 f = cl.normal_force[e] * nrm + cl.tangential_force[e] * perp(nrm);
+    const double t[4] = {f.x * dr.x, f.x * dr.y, f.y * dr.x, f.y * dr.y};
+    for (int q = 0; q < 4; ++q) con[q] += t[q];
+  }
+  const auto off = [](double got, double want, double scale) { return std::abs(got - want) / scale; };
+  double kin_scale = 1e-300, con_scale = 1e-300;
+  for (int q = 0; q < 4; ++q) {
+    kin_scale = std::max(kin_scale, std::abs(kin[q]));
+    con_scale = std::max(con_scale, std::abs(con[q]));
+  }
+  double error = std::max(off(integral(sums.nu), area, area), off(integral(sums.rho), mass, mass));
+  for (int q = 0; q < 4; ++q)
+    error = std::max({error, off(integral(sums.kinetic[q]), kin[q], kin_scale),
+                      off(integral(sums.contact[q]), con[q], con_scale)});
+  return error;
+}
+
+void CoarseGrainedFields::add(const Frame& frame) {
+  const std::string where = "frame at step " + std::to_string(frame.step);
+  const Box& box = frame.box;
+  Maps& m = m_maps;
+  if (m.frames == 0) {
+    const double nx = std::max(1.0, std::round(box.length() / m_o.spacing)),
+                 ny = std::max(1.0, std::round(box.height() / m_o.spacing));
+    if (!(nx * ny <= 4e7))
+      throw InputError(where + ": a grid of " + show(nx) + " x " + show(ny) + " nodes at spacing " + show(m_o.spacing) +
+                       " d (at most 4e7; give a larger --spacing)");
+    m.nx = static_cast<std::size_t>(nx);
+    m.ny = static_cast<std::size_t>(ny);
+    m.length = box.length();
+    m.height = 0.0;
+    m_total.reset(m.nx * m.ny);
+    m_parts.resize(chunks);
+  }
+  const Grid grid(box, m.nx, m.ny, m_o.kernel, m_o.width);
+  if (!(grid.reach() < 0.5 * std::min(box.length(), box.height())))
+    throw InputError(where + ": the kernel reaches " + show(grid.reach()) + " d, not below half the cell's smaller side (" +
+                     show(0.5 * std::min(box.length(), box.height())) + " d); give a smaller --width");
+  const std::size_t nodes = m.nx * m.ny, n = frame.size(), c = frame.contacts.size();
+  // Longest branch, for the points along it: one every quarter node spacing at least.
+  const double step = 0.25 * std::min(box.length() / m.nx, box.height() / m.ny);
+  std::string failure;
+  std::size_t most_points = 0;
+#pragma omp parallel for schedule(static, 1) reduction(max : most_points)
+  for (std::size_t part = 0; part < chunks; ++part) {
+    Sums& s = m_parts[part];
+    s.reset(nodes);
+    Reach r;
+    bool reached = true;
+    for (std::size_t k = n * part / chunks; k < n * (part + 1) / chunks && reached; ++k) {
+      const Vec2 p = frame.position[k], v = frame.velocity[k];
+      const double mass = frame.mass[k], area = std::numbers::pi * frame.radius[k] * frame.radius[k];
+      const Vec2 dv{v.x - m_rate * (p.y - 0.5 * box.height()), v.y};
+      const double kinetic[4] = {mass * dv.x * dv.x, mass * dv.x * dv.y, mass * dv.y * dv.x, mass * dv.y * dv.y};
+      reached = grid.reach_from(p, r);
+      for (std::size_t e = 0; e < r.node.size(); ++e) {
+        const std::size_t at = r.node[e];
+        const double w = r.weight[e];
+        s.nu[at] += w * area;
+        s.rho[at] += w * mass;
+        s.px[at] += w * mass * v.x;
+        s.py[at] += w * mass * v.y;
+        for (int q = 0; q < 4; ++q) s.kinetic[q][at] += w * kinetic[q];
+      }
+    }
+    for (std::size_t e = c * part / chunks; e < c * (part + 1) / chunks && reached; ++e) {
+      const ContactList& cl = frame.contacts;
+      const Vec2 a = frame.position[cl.i[e]];
+      const Vec2 dr = box.minimum_image(frame.position[cl.j[e]] - a);
+      const double length = norm(dr);
+      if (!(length > 0)) continue;
+      const Vec2 nrm = (1.0 / length) * dr;
+      const Vec2 f = cl.normal_force[e] * nrm + cl.tangential_force[e] * perp(nrm);
+      const double stress[4] = {f.x * dr.x, f.x * dr.y, f.y * dr.x, f.y * dr.y};
+      const auto points = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / step)));
+      most_points = std::max(most_points, points);
+      for (std::size_t t = 0; t < points && reached; ++t) {
+        Vec2 q = a + ((t + 0.5) / points) * dr;
+        box.wrap(q);
+        reached = grid.reach_from(q, r);
+        for (std::size_t e2 = 0; e2 < r.node.size(); ++e2)
+          for (int u = 0; u < 4; ++u) s.contact[u][r.node[e2]] += r.weight[e2] * stress[u] / points;
+      }
+    }
+    if (!reached) {
+#pragma omp critical
+      failure = "no grid node within the kernel's reach " + show(grid.reach()) + " d of a point: the spacing " +
+                show(m_o.spacing) + " d is too coarse for --width " + show(m_o.width);
+    }
+  }
+  if (!failure.empty()) throw InputError(where + ": " + failure);
+  Sums frame_sums = std::move(m_parts[0]);
+  for (std::size_t part = 1; part < chunks; ++part) frame_sums.add(m_parts[part]);
+  m.integral_error = std::max(m.integral_error, integral_error(frame, frame_sums, grid.node_area()));
+  m.branch_points = std::max(m.branch_points, most_points);
+  m_total.add(frame_sums);
+  m.height += box.height();
+  ++m.frames;
+}
+
+void CoarseGrainedFields::finish() {
+  Maps& m = m_maps;
+  if (m.frames == 0) throw InputError("no frame to coarse-grain");
+  const std::size_t nodes = m.nx * m.ny;
+  const double frames = static_cast<double>(m.frames);
+  m.height /= frames;
+  m.kernel = kernel_name(m_o.kernel);
+  m.width = m_o.width;
+  m.spacing = m_o.spacing;
+  m.solid_fraction.resize(nodes);
+  m.density.resize(nodes);
+  m.velocity_x.resize(nodes);
+  m.velocity_y.resize(nodes);
+  for (int q = 0; q < 4; ++q) {
+    m.kinetic_stress[q].resize(nodes);
+    m.contact_stress[q].resize(nodes);
+  }
+  for (std::size_t k = 0; k < nodes; ++k) {
+    m.solid_fraction[k] = m_total.nu[k] / frames;
+    m.density[k] = m_total.rho[k] / frames;
+    const bool mass = m_total.rho[k] > 0;
+    m.velocity_x[k] = mass ? m_total.px[k] / m_total.rho[k] : NAN;
+    m.velocity_y[k] = mass ? m_total.py[k] / m_total.rho[k] : NAN;
+    for (int q = 0; q < 4; ++q) {
+      m.kinetic_stress[q][k] = m_total.kinetic[q][k] / frames;
+      m.contact_stress[q][k] = m_total.contact[q][k] / frames;
+    }
+  }
+}
+
+}  // namespace gs::analyze
