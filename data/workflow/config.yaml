@@ -24,3 +24,6 @@ snapshots: ["0.1:0", "0.1:2", "0.1:20", "0.1:100"]   # Fig. 1: none, the paper's
 # cells with nu_i below void_threshold (docs/structure.md).
 cluster_duration: 1.0
 void_threshold: 0.5
+# Coarse-grained maps (gs-analyze fields) of the runs at these eta, every I: the localised and
+# fractured flows.
+fields_cohesion_numbers: [100]

@@ -7,7 +7,8 @@ Prints markdown: per run, D_yy/(shear rate d^2) with its error and the D2min sta
 motion_diffusion: (a) D_yy/(shear rate d^2) against eta for every I, (b) MSD_y/(2 strain lag)
                   at I = 0.1 (flat where the motion is diffusive);
 motion_d2min:     (a) the distributions of D2min at I = 0.1, (b) their spatial correlation,
-                  (c-f) the maps of the snapshot runs' last window.
+                  (c-f) the maps of the snapshot runs' last window;
+motion_fields:    with --fields FILE..., the coarse-grained maps of those runs.
 """
 import argparse
 import os
@@ -126,16 +127,48 @@ def d2min_figure(f, out):
     plt.close(fig)
 
 
+def fields_figure(paths, out):
+    """motion_fields: per coarse-grained run (rows), the maps of nu, v_x / (shear rate H) and
+    −sigma_xy / ⟨sigma_yy⟩ (the local mu*) of the cell (docs/fields.md)."""
+    if not paths:
+        return
+    fig, axes = plt.subplots(len(paths), 3, figsize=(11, 3.6 * len(paths)), squeeze=False)
+    for row, path in zip(axes, paths):
+        with h5py.File(path, "r") as f:
+            g = f["fields"]
+            L, H = g.attrs["length"], g.attrs["mean_height"]
+            nu = g["solid_fraction"][:]
+            v = g["velocity"][:, :, 0]
+            stress = g["kinetic_stress"][:] + g["contact_stress"][:]
+            name = os.path.basename(path).replace(".fields.h5", "")
+        i, e = name[1:].split("_eta")
+        rate = float(i)  # the inertial number is the shear rate in units of sqrt(P/m)
+        mean_yy = stress[:, :, 1, 1].mean()
+        panels = ((nu, "ν", "viridis", None), (v / (rate * H), "v_x / (γ̇ H)", "coolwarm", (-0.6, 0.6)),
+                  (-stress[:, :, 0, 1] / mean_yy, "−σ_xy / ⟨σ_yy⟩", "magma", None))
+        for ax, (values, label, cmap, limits) in zip(row, panels):
+            image = ax.imshow(values, origin="lower", extent=(0, L, 0, H), cmap=cmap,
+                              vmin=None if limits is None else limits[0], vmax=None if limits is None else limits[1])
+            fig.colorbar(image, ax=ax, shrink=0.8, label=label)
+            ax.set_title(f"I = {i}, η = {e}: {label}", fontsize=9)
+            ax.set_xlabel("x / d")
+            ax.set_ylabel("y / d")
+    save(fig, out, "motion_fields", caption="Gaussian kernel w = 1 d on a grid of 0.5 d, averaged over the "
+         "steady state's frames (gs-analyze fields, docs/fields.md)")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="granshear motion", description=__doc__.split("\n\n")[0])
     parser.add_argument("archive")
     parser.add_argument("--figure", help="directory for the figures")
+    parser.add_argument("--fields", nargs="*", default=[], help="gs-analyze fields outputs to draw")
     args = parser.parse_args(argv)
     with h5py.File(args.archive, "r") as f:
         table(f)
         if args.figure:
             diffusion_figure(f, args.figure)
             d2min_figure(f, args.figure)
+            fields_figure(sorted(args.fields), args.figure)
 
 
 if __name__ == "__main__":
