@@ -181,6 +181,16 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     read_all("/contacts/offset", m_offset, frames + 1);
     for (const FrameArray& a : frame_arrays)
       if (a.fixed) visit_array(m_fixed, a, [&](auto& v) { read_all(a.dataset, v, grains); });
+    // The frames' clocks and cells as a run writes them (FrameOrder, check_offset).
+    FrameOrder order;
+    for (std::size_t k = 0; k < frames; ++k) {
+      try {
+        order.check(m_frame_step[k], m_frame_time[k], m_strain[k], grains, true);
+        check_offset(m_edges[4 * k], m_box_offset[k], m_frame_step[k]);
+      } catch (const InputError& e) {
+        throw InputError(path + ": frame " + std::to_string(k) + ": " + e.what());
+      }
+    }
     for (std::size_t k = 0; k < frames; ++k)
       if (!(m_offset[k] <= m_offset[k + 1]) || m_offset[k + 1] > static_cast<std::int64_t>(contacts))
         throw InputError(path + ": dataset /contacts/offset is not non-decreasing within [0, " +
@@ -198,6 +208,14 @@ ArchiveReader::ArchiveReader(const std::string& path) : m_path(path) {
     read_all("/observables/strain/value", strain, samples);
     read_all("/observables/coordination/value", z, samples);
     read_all("/observables/kinetic_energy/value", energy, samples);
+    FrameOrder order;
+    for (std::size_t k = 0; k < samples; ++k) {
+      try {
+        order.check(step[k], time[k], strain[k], 0, false);
+      } catch (const InputError& e) {
+        throw InputError(path + ": observable sample " + std::to_string(k) + ": " + e.what());
+      }
+    }
     m_observables.resize(samples);
     for (std::size_t k = 0; k < samples; ++k) {
       Observables& o = m_observables[k];

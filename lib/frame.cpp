@@ -1,5 +1,6 @@
 #include "frame.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -47,6 +48,36 @@ void check_size(const Frame& f, std::size_t size, const char* field) {
 
 }  // namespace
 
+void check_offset(double length, double offset, std::int64_t step) {
+  // Stored wrapped into [−L/2, L/2); far outside, its rounding would move every image.
+  if (!(std::abs(offset) <= 0.5 * length * (1 + 1e-12)))
+    throw InputError("frame at step " + std::to_string(step) + ": Lees-Edwards offset " + show(offset) +
+                     " outside [-L/2, L/2] (L = " + show(length) + ")");
+}
+
+void FrameOrder::check(std::int64_t step, double time, double strain, std::size_t grains, bool frame) {
+  const std::string what = frame ? "frame" : "observables";
+  if (m_records > 0) {
+    if (step < m_step || (frame && step == m_step && m_last_was_observables))
+      throw InputError(what + " at step " + std::to_string(step) + " after a record at step " + std::to_string(m_step) +
+                       ": records out of step order");
+    if (time < m_time || strain < m_strain)
+      throw InputError(what + " at step " + std::to_string(step) + ": time " + show(time) + " or strain " +
+                       show(strain) + " runs backwards (from " + show(m_time) + ", " + show(m_strain) + ")");
+  }
+  if (frame) {
+    if (m_grains != 0 && grains != m_grains)
+      throw InputError("frame at step " + std::to_string(step) + " has " + std::to_string(grains) +
+                       " grains where the run's first frame has " + std::to_string(m_grains));
+    m_grains = grains;
+  }
+  m_step = step;
+  m_time = time;
+  m_strain = strain;
+  m_last_was_observables = !frame;
+  ++m_records;
+}
+
 void Frame::validate() const {
   check_size(*this, velocity.size(), "velocity");
   check_size(*this, angular_velocity.size(), "angular_velocity");
@@ -84,9 +115,20 @@ void Frame::validate() const {
                        show(angular_velocity[k]));
     if (!(radius[k] > 0) || !std::isfinite(radius[k]))
       throw InputError(where(*this, k) + ": radius must be positive; got " + show(radius[k]));
+    // A disk wider than half the periodic cell would overlap its own image.
+    if (!(radius[k] < 0.5 * std::min(box.length(), box.height())))
+      throw InputError(where(*this, k) + ": radius " + show(radius[k]) + " is not below half the cell's smaller side (" +
+                       show(0.5 * std::min(box.length(), box.height())) + ")");
     if (!(mass[k] > 0) || !std::isfinite(mass[k]))
       throw InputError(where(*this, k) + ": mass must be positive; got " + show(mass[k]));
   }
+  // Ids: each grain's own, non-negative.
+  std::vector<std::int64_t> ids = id;
+  std::sort(ids.begin(), ids.end());
+  if (!ids.empty() && ids.front() < 0)
+    throw InputError("frame at step " + std::to_string(step) + ": grain id " + std::to_string(ids.front()) + " is negative");
+  if (const auto twice = std::adjacent_find(ids.begin(), ids.end()); twice != ids.end())
+    throw InputError("frame at step " + std::to_string(step) + ": grain id " + std::to_string(*twice) + " appears twice");
   const std::size_t c = contacts.size();
   if (contacts.j.size() != c || contacts.normal_force.size() != c ||
       contacts.tangential_force.size() != c || contacts.overlap.size() != c)

@@ -167,6 +167,25 @@ struct Observables {
   bool operator==(const Observables&) const = default;
 };
 
+/// Throws InputError unless a frame's stored Lees–Edwards offset lies in [−L/2, L/2] (the
+/// readers check it before Box wraps it).
+void check_offset(double length, double offset, std::int64_t step);
+
+/// The order of a run's records as a reader meets them (docs/trajectory-format.md): steps in
+/// order (at equal steps a frame before its observables), time and strain never backwards,
+/// every frame with the first one's grain count. check() throws InputError naming the record.
+class FrameOrder {
+ public:
+  void check(std::int64_t step, double time, double strain, std::size_t grains, bool frame);
+
+ private:
+  std::uint64_t m_records = 0;
+  std::int64_t m_step = 0;
+  double m_time = 0.0, m_strain = 0.0;
+  std::size_t m_grains = 0;
+  bool m_last_was_observables = false;
+};
+
 /// Run configuration, seed, version and command line as ordered key → value text.
 using Parameters = std::map<std::string, std::string>;
 

@@ -60,6 +60,7 @@ Frame decode_frame(const std::vector<unsigned char>& buffer, std::uint32_t minor
   const double height = in.get<double>();
   const double offset = in.get<double>();
   try {
+    if (std::isfinite(length)) check_offset(length, offset, f.step);
     f.box = Box(length, height, offset);
   } catch (const UsageError& e) {
     throw InputError(std::string("frame at step ") + std::to_string(f.step) + ": " + e.what());
@@ -370,9 +371,14 @@ std::optional<Record> StreamReader::next() {
         case RecordTag::frame: {
           Frame frame = decode_frame(m_payload, m_minor);
           frame.validate();  // damage behind a correct checksum (a faulty writer) is named here
+          m_order.check(frame.step, frame.time, frame.strain, frame.size(), true);
           return frame;
         }
-        case RecordTag::observables: return decode_observables(m_payload);
+        case RecordTag::observables: {
+          Observables o = decode_observables(m_payload);
+          m_order.check(o.step, o.time, o.strain, 0, false);
+          return o;
+        }
         default:
           throw InputError("unknown record tag " + std::to_string(static_cast<std::uint32_t>(tag)));
       }

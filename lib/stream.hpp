@@ -102,6 +102,7 @@ class StreamReader final : public TrajectoryReader {
   std::uint64_t m_records = 0;
   std::uint64_t m_good_bytes = 0;
   std::uint32_t m_minor = 0;
+  FrameOrder m_order;
   std::vector<unsigned char> m_payload;
 };
 

@@ -550,6 +550,24 @@ check parameters-not-a-number 1 "$analyze" rheology params-bad.h5
 expect parameters-not-a-number-says grep -q "give no inertial_number" err.txt
 check parameters-negative-eta 1 "$analyze" rheology params-negative.h5
 expect parameters-negative-eta-says grep -q "eta must be >= 0" err.txt
+# An archive's values with valid checksums that no run writes: refused at open, naming the frame.
+"$sim" -N 150 --strain 0.6 --frame-every 0.1 -q -o values.h5
+for case in backwards offset ids; do cp values.h5 values-$case.h5; done
+/usr/bin/python3 -c "
+import h5py
+with h5py.File('values-backwards.h5', 'r+') as f:
+    s = f['particles/disks/box/strain/value']; v = s[:]; v[3] = v[1]; s[...] = v
+with h5py.File('values-offset.h5', 'r+') as f:
+    s = f['particles/disks/box/lees_edwards_offset/value']; v = s[:]; v[2] = 1e300; s[...] = v
+with h5py.File('values-ids.h5', 'r+') as f:
+    s = f['particles/disks/id']; v = s[:]; v[5] = v[9]; s[...] = v
+"
+check values-strain-backwards 1 "$analyze" info values-backwards.h5
+expect values-strain-backwards-says grep -q "frame 3: .*runs backwards" err.txt
+check values-offset 1 "$analyze" info values-offset.h5
+expect values-offset-says grep -q "frame 2: .*offset 1.0*1e+300 outside" err.txt
+check values-duplicate-ids 1 "$analyze" info values-ids.h5
+expect values-duplicate-ids-says grep -q "appears twice" err.txt
 "$analyze" clusters keep.h5 >/dev/null 2>fallback.txt
 expect fallback-said grep -q "no steady state to detect.*analysed every frame" fallback.txt
 # An output that is another file of the same run: refused before anything is written, in any

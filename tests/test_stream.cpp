@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <filesystem>
 #include <fstream>
 
@@ -215,4 +217,70 @@ TEST(Stream, CorpusStreamsRewriteToTheSameBytes) {
   EXPECT_GE(older, 3);        // dense, dilute and tessellated streams of minor version 0
   EXPECT_GE(with_images, 1);  // a stream of this version whose frames carry image counts
 EXPECT_GE(rewritten, 3);  // the corpus holds complete streams to rewrite (dense, dilute, tessellated)
+}
+
+// A reader validates what it reads, not only that it was not damaged: records with valid
+// checksums whose values no run writes are refused, each naming the record and the value.
+TEST(Stream, ValuesNoRunWritesAreRefusedBehindValidChecksums) {
+  test::TempDir dir;
+  const auto refused = [&](const std::vector<Record>& records, const std::string& expected) {
+    const auto path = dir / "bad.gs";
+    {
+      StreamWriter writer(path, sample_parameters());
+      for (const auto& r : records) writer.write(r);
+      writer.close();
+    }
+    StreamReader reader(path);
+    try {
+      read_all(reader);
+    } catch (const InputError& e) {
+      return std::string(e.what()).find(expected) != std::string::npos ? testing::AssertionSuccess()
+                                                                       : testing::AssertionFailure() << e.what();
+    }
+    return testing::AssertionFailure() << "read without error; expected " << expected;
+  };
+  const Frame good = test::random_frame(50, 10, Box(10.0, 8.0, 1.0), 20, 1);
+  Frame twice = good;
+  twice.id[7] = twice.id[3];
+  EXPECT_TRUE(refused({twice}, "grain id " + std::to_string(good.id[3]) + " appears twice"));
+  Frame negative = good;
+  negative.id[0] = -4;
+  EXPECT_TRUE(refused({negative}, "grain id -4 is negative"));
+  Frame huge = good;
+  huge.radius[5] = 1e300;
+  EXPECT_TRUE(refused({huge}, "is not below half the cell's smaller side (4)"));
+  Frame later = test::random_frame(50, 20, Box(10.0, 8.0, 1.0), 20, 2);
+  Frame backwards = later;
+  backwards.strain = good.strain - 0.5;
+  EXPECT_TRUE(refused({good, backwards}, "runs backwards"));
+  EXPECT_TRUE(refused({later, good}, "records out of step order"));
+  EXPECT_TRUE(refused({good, test::sample(20), later}, "records out of step order"));  // frame after its observables
+  EXPECT_TRUE(refused({good, test::random_frame(49, 20, Box(10.0, 8.0, 1.0), 20, 2)}, "has 49 grains where"));
+  EXPECT_TRUE(refused({test::sample(20), test::sample(10)}, "observables at step 10"));
+  // A Lees-Edwards offset of 1e300, written with its checksums right: refused, not wrapped.
+  const auto path = dir / "offset.gs";
+  {
+    StreamWriter writer(path, sample_parameters());
+    writer.write(good);
+    writer.close();
+  }
+  std::vector<char> bytes = slurp(path);
+  const std::string marker(reinterpret_cast<const char*>(&good.step), 8);
+  // The frame record: after the 16-byte header, the payload starts with step, time, strain, L, H, δ.
+  const std::size_t payload = std::string(bytes.begin(), bytes.end()).find(marker);
+  ASSERT_NE(payload, std::string::npos);
+  const double far = 1e300;
+  std::memcpy(&bytes[payload + 40], &far, 8);
+  std::uint64_t length;
+  std::memcpy(&length, &bytes[payload - 12], 8);
+  const std::uint32_t crc = crc32(&bytes[payload], length);
+  std::memcpy(&bytes[payload + length], &crc, 4);
+  spit(path, bytes, bytes.size());
+  StreamReader reader(path);
+  try {
+    read_all(reader);
+    ADD_FAILURE() << "an offset of 1e300 was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside [-L/2, L/2] (L = 10)"), std::string::npos) << e.what();
+  }
 }
