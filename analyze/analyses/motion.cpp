@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <span>
 
 #include "error.hpp"
 #include "pair_search.hpp"
@@ -274,7 +275,9 @@ std::vector<GrainMotion::Residual> GrainMotion::residuals(const UnwrappedFrames&
     box.wrap(wrapped[k]);
   }
   const Vec2 row_motion{frames.offset()[b] - frames.offset()[a], frames.height()[b] - frames.height()[a]};
-  std::vector<std::vector<std::pair<Vec2, Vec2>>> neighbours(n);
+  // The pairs within the cutoff, then each grain's (d0, d1) in one array (counted first).
+  struct Pair { std::uint32_t i, j; Vec2 d0, d1; };
+  std::vector<Pair> pairs;
   const double cut2 = m_o.cutoff * m_o.cutoff;
   CellPairs grid(box, wrapped, m_o.cutoff);
   const auto& order = grid.order();
@@ -285,17 +288,25 @@ std::vector<GrainMotion::Residual> GrainMotion::residuals(const UnwrappedFrames&
     const Vec2 translation = d0 - (frames.at(a, j) - frames.at(a, i));
     const double rows = std::nearbyint(translation.y / box.height());
     const Vec2 d1 = d0 + (frames.at(b, j) - frames.at(a, j)) - (frames.at(b, i) - frames.at(a, i)) + rows * row_motion;
-    neighbours[i].push_back({d0, d1});
-    neighbours[j].push_back({-1.0 * d0, -1.0 * d1});
+    pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), d0, d1});
   });
+  std::vector<std::size_t> start(n + 1, 0);
+  for (const Pair& p : pairs) ++start[p.i + 1], ++start[p.j + 1];
+  for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
+  std::vector<std::pair<Vec2, Vec2>> separations(start[n]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (const Pair& p : pairs) {
+    separations[fill[p.i]++] = {p.d0, p.d1};
+    separations[fill[p.j]++] = {-1.0 * p.d0, -1.0 * p.d1};
+  }
   std::vector<Residual> out(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& pairs = neighbours[i];
-    out[i].neighbours = pairs.size();
-    if (pairs.size() < 3) continue;
+    const std::span<const std::pair<Vec2, Vec2>> mine(separations.data() + start[i], start[i + 1] - start[i]);
+    out[i].neighbours = mine.size();
+    if (mine.size() < 3) continue;
     // X = Y Z⁻¹, Y = Σ d1 d0ᵀ, Z = Σ d0 d0ᵀ; then the residual summed directly.
     double zxx = 0, zxy = 0, zyy = 0, yxx = 0, yxy = 0, yyx = 0, yyy = 0;
-    for (const auto& [d0, d1] : pairs) {
+    for (const auto& [d0, d1] : mine) {
       zxx += d0.x * d0.x; zxy += d0.x * d0.y; zyy += d0.y * d0.y;
       yxx += d1.x * d0.x; yxy += d1.x * d0.y; yyx += d1.y * d0.x; yyy += d1.y * d0.y;
     }
@@ -305,7 +316,7 @@ std::vector<GrainMotion::Residual> GrainMotion::residuals(const UnwrappedFrames&
     const double xxx = yxx * ixx + yxy * ixy, xxy = yxx * ixy + yxy * iyy;
     const double xyx = yyx * ixx + yyy * ixy, xyy = yyx * ixy + yyy * iyy;
     double d2 = 0;
-    for (const auto& [d0, d1] : pairs) {
+    for (const auto& [d0, d1] : mine) {
       const Vec2 r{d1.x - (xxx * d0.x + xxy * d0.y), d1.y - (xyx * d0.x + xyy * d0.y)};
       d2 += norm2(r);
     }
@@ -358,9 +369,18 @@ void GrainMotion::nonaffine(const UnwrappedFrames& frames, std::size_t interval_
 void GrainMotion::correlate(const UnwrappedFrames& frames) {
   Summary& s = m_summary;
   const std::size_t bins = static_cast<std::size_t>(std::ceil(m_o.reach / m_o.bin));
-  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
-  double variance = 0.0, samples = 0.0;
-  for (std::size_t w = 0; w < m_windows.size(); ++w) {
+  // Up to correlation_windows windows spread over the run (each holds every pair of grains
+  // within the reach: a few million), summed apart in parallel, then in window order.
+  const std::size_t windows = m_windows.size(), used = std::min(windows, correlation_windows);
+  std::vector<std::vector<double>> sums(used), counts(used);
+  std::vector<double> variances(used, 0.0), samples(used, 0.0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t u = 0; u < used; ++u) {
+    const std::size_t w = used > 1 ? u * (windows - 1) / (used - 1) : 0;
+    std::vector<double>& sum = sums[u];
+    std::vector<double>& count = counts[u];
+    sum.assign(bins, 0.0);
+    count.assign(bins, 0.0);
     const std::size_t a = m_window_starts[w];
     const Box& box = frames.box(a);
     const double reach = std::min(m_o.reach, 0.499 * std::min(box.length(), box.height()));
@@ -376,24 +396,36 @@ void GrainMotion::correlate(const UnwrappedFrames& frames) {
       box.wrap(wrapped[k]);
       if (std::isfinite(r[k].d2min)) {
         dev[k] = r[k].d2min - mean;
-        variance += dev[k] * dev[k];
-        samples += 1;
+        variances[u] += dev[k] * dev[k];
+        samples[u] += 1;
       }
     }
     CellPairs grid(box, wrapped, reach);
     const auto& order = grid.order();
+    const double reach2 = reach * reach;
     grid.for_each(box, [&](std::uint32_t p, std::uint32_t q) {
       const std::size_t i = order[p], j = order[q];
       if (!std::isfinite(dev[i]) || !std::isfinite(dev[j])) return;
-      const double d = std::sqrt(norm2(box.minimum_image(wrapped[j] - wrapped[i])));
-      if (d >= reach) return;
-      const auto b = static_cast<std::size_t>(d / m_o.bin);
+      const double d2 = norm2(box.minimum_image(wrapped[j] - wrapped[i]));
+      if (d2 >= reach2) return;
+      const auto b = static_cast<std::size_t>(std::sqrt(d2) / m_o.bin);
       if (b >= bins) return;
       sum[b] += dev[i] * dev[j];
       count[b] += 1;
     });
   }
-  variance /= samples;
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+  double variance = 0, samples_all = 0;
+  for (std::size_t u = 0; u < used; ++u) {
+    for (std::size_t b = 0; b < bins; ++b) {
+      sum[b] += sums[u][b];
+      count[b] += counts[u][b];
+    }
+    variance += variances[u];
+    samples_all += samples[u];
+  }
+  s.correlation_windows = used;
+  variance /= samples_all;
   s.distances.clear();
   s.correlation.clear();
   for (std::size_t b = 0; b < bins; ++b) {

@@ -124,10 +124,13 @@ class GrainMotion {
     /// exponential decay (fit over C > 0.05 from the first bin).
     std::vector<double> distances, correlation;
     ExponentialFit correlation_fit;
+    std::size_t correlation_windows = 0;  ///< the windows C(r) averages (correlation_windows at most)
   };
   const Summary& summary() const { return m_summary; }
   /// The D²min of every grain in each window (window × grain), after compute().
   const std::vector<std::vector<Residual>>& window_residuals() const { return m_windows; }
+  /// C(r) averages this many windows at most, spread evenly over the run.
+  static constexpr std::size_t correlation_windows = 16;
   /// The first frame of each window.
   const std::vector<std::size_t>& window_starts() const { return m_window_starts; }
 

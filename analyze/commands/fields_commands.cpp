@@ -1,5 +1,7 @@
 // gs-analyze fields (docs/fields.md): coarse-grained maps of a run's frames, written as an HDF5
 // file.
+#include <omp.h>
+
 #include <iomanip>
 #include <iostream>
 
@@ -7,6 +9,7 @@
 #include "commands.hpp"
 #include "error.hpp"
 #include "fields.hpp"
+#include "frame_pipeline.hpp"
 #include "h5.hpp"
 #include "json.hpp"
 #include "options.hpp"
@@ -101,6 +104,7 @@ int fields(int argc, char** argv) {
   po::options_description options("options");
   std::string input, output, kernel = "gaussian";
   double from_strain = -INFINITY;
+  long threads = 0;
   CoarseGrainedFields::Options o;
   options.add_options()("input", po::value(&input)->required(), "run ('-' = stdin)")(
       "output,o", po::value(&output)->required(), "HDF5 file of the maps")(
@@ -109,6 +113,7 @@ int fields(int argc, char** argv) {
       "spacing", po::value(&o.spacing), "grid spacing, d (default 0: w/2)")(
       "from-strain", po::value(&from_strain),
       "use only frames at this strain or later (default: from the steady state rheology detects)")(
+      "threads", po::value(&threads)->default_value(0), "a frame's chunks summed at once (0: every core)")(
       "json", "print JSON");
   po::positional_options_description positional;
   positional.add("input", 1);
@@ -120,6 +125,7 @@ int fields(int argc, char** argv) {
              options, positional, vm))
     return exit_ok;
   o.kernel = parse_kernel(kernel);
+  omp_set_num_threads(static_cast<int>(worker_count(threads)));
   refuse_overwriting(input, output);
   FrameInput run(input, vm.count("from-strain") > 0, from_strain);
   TrajectoryReader* reader = run.reader();

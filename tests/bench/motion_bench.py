@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""gs-analyze motion on a run of 16000 grains and 200 frames, against the archive read of the same
+"""gs-analyze motion and fields on a run of 16000 grains and 200 frames, against the archive read of the same
 frames (gs-analyze info, which decodes every frame) and against gs-analyze tessellate, with 1 and
 2 threads, interleaved, best of REPEAT rounds. Prints each wall time and the ratios to the read
 measured in the same round.
@@ -39,6 +39,8 @@ def main(argv):
     cases = {"read (info)": [analyze, "info", run]}
     for threads in ("1", "2"):
         cases[f"motion, {threads} thread(s)"] = [analyze, "motion", run, *frames, "--threads", threads, "--json"]
+        cases[f"fields, {threads} thread(s)"] = [analyze, "fields", run, *frames, "--threads", threads,
+                                                 "-o", os.path.join(os.path.dirname(run), "fields.h5")]
         cases[f"tessellate, {threads} thread(s)"] = [analyze, "tessellate", run, "--threads", threads, "--json"]
     best = {name: float("inf") for name in cases}
     for _ in range(REPEAT):
@@ -50,7 +52,9 @@ def main(argv):
     for name, t in best.items():
         print(f"{name:28s} {t:8.2f} s   {t / read:6.2f} x the read")
     print(f"motion 2 threads / 1 thread: {best['motion, 2 thread(s)'] / best['motion, 1 thread(s)']:.2f}")
+    print(f"fields 2 threads / 1 thread: {best['fields, 2 thread(s)'] / best['fields, 1 thread(s)']:.2f}")
     print(f"motion / tessellate (1 thread): {best['motion, 1 thread(s)'] / best['tessellate, 1 thread(s)']:.2f}")
+    print(f"fields / tessellate (1 thread): {best['fields, 1 thread(s)'] / best['tessellate, 1 thread(s)']:.2f}")
 
 
 if __name__ == "__main__":
