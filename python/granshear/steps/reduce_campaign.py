@@ -1,6 +1,6 @@
 """Reduces a campaign to one small HDF5 archive: per run the averages with errors, F(R), P(D),
 L_c and D_p with their fit verdicts, the contact network's stress parts, anisotropies and
-distributions; the dilatancy and friction laws; a few snapshot frames with their local solid
+distributions, how grains move (D_yy, MSD, D2min, when the run's motion report exists); the dilatancy and friction laws; a few snapshot frames with their local solid
 fractions. The figures are drawn from this file alone.
 
 Usage: granshear reduce --runs DIR --laws laws.json --snapshots "I:eta,..." --output OUT.h5
@@ -14,6 +14,7 @@ import h5py
 import numpy as np
 
 import granshear
+from granshear.steps.reduce_motion import store_motion
 
 
 def pair(estimate):
@@ -131,6 +132,9 @@ def main(argv=None):
                     w["voids_per_frame"] = np.array(v["area_distribution"]["voids_per_frame"], dtype=float)
             if "network" in a:
                 store_network(g.create_group("network"), a["network"])
+            motion = os.path.join(args.runs, f"{name}.motion.json")
+            if os.path.exists(motion):  # gs-analyze motion (docs/motion.md): D_yy, D2min
+                store_motion(g.create_group("motion"), json.load(open(motion)))
         laws = out.create_group("laws")
         for entry in json.load(open(args.laws)):
             g = laws.create_group(f"eta{entry['cohesion_number']:g}")
