@@ -15,6 +15,14 @@ for n in 1 2 3 4 5 6; do
 done
 # The reduced archive stands for its grid: with the raw runs and Snakemake's metadata gone (a
 # fresh clone), the same config rebuilds nothing, and a new grid rebuilds the archive.
+for n in diffusion d2min; do
+  test -s "$work/mini/figures/motion_$n.png" || { echo "missing motion_$n.png"; exit 1; }
+done
+/usr/bin/python3 -c "
+import h5py, sys
+with h5py.File('$work/mini/campaign/reduced.h5') as f:
+    d = [g['motion'].attrs['D_yy'][0] for g in f['runs'].values()]
+sys.exit(0 if len(d) == 6 and all(x > 0 for x in d) else 1)" || { echo "D_yy missing from the reduced archive"; exit 1; }
 mv "$work/mini/runs" "$work/runs.kept"
 rm -rf "$work/.snakemake"
 dry() { GS_BIN=$1 snakemake -s "$root/data/workflow/Snakefile" -d "$work" --configfile "$work/config_mini.yaml" -n "${@:2}" 2>&1 || true; }

@@ -27,3 +27,4 @@ void_threshold: 0.5
 # Coarse-grained maps (gs-analyze fields) of the runs at these eta, every I: the localised and
 # fractured flows.
 fields_cohesion_numbers: [100]
+motion_options: ""   # gs-analyze motion's defaults: D_yy over strain lags 1 to 5 (docs/motion.md)

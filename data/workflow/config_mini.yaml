@@ -16,3 +16,5 @@ snapshots: ["0.1:0", "0.1:2"]
 # cells with nu_i below void_threshold (docs/structure.md).
 cluster_duration: 1.0
 void_threshold: 0.5
+# Motion (docs/motion.md) over the mini runs' few strains of steady state: a shorter fit range.
+motion_options: "--max-lag 2 --fit-from 0.5 --fit-to 2"
