@@ -45,9 +45,10 @@ po::options_description parameter_options(std::map<std::string, std::string>& gi
 /// (inertial-number) or as an archive's /parameters stores them (inertial_number), so that a
 /// run's own parameters replay (`gs-analyze info RUN --config`). The keys /parameters holds to
 /// describe a run rather than set it are skipped; those derived from the parameters
-/// (collision_time, time_step_absolute) go to `derived`, for the run to check against its own.
+/// (collision_time, time_step_absolute) go to `derived`, for the run to check against its own;
+/// `init` goes there too, for the run to start from (unless --init or --resume says otherwise).
 std::string normalised_config(std::istream& in, Parameters& derived) {
-  static const std::set<std::string> described = {"version", "command_line", "init", "threads", "author"};
+  static const std::set<std::string> described = {"version", "command_line", "threads", "author"};
   static const std::set<std::string> derived_keys = {"collision_time", "time_step_absolute"};
   std::string out, line;
   while (std::getline(in, line)) {
@@ -61,7 +62,7 @@ std::string normalised_config(std::istream& in, Parameters& derived) {
     std::string key = line.substr(start, equals - start);
     key.erase(key.find_last_not_of(" \t") + 1);
     if (described.count(key)) continue;
-    if (derived_keys.count(key)) {
+    if (derived_keys.count(key) || key == "init") {
       std::string value = line.substr(equals + 1);
       value.erase(0, value.find_first_not_of(" \t"));
       value.erase(value.find_last_not_of(" \t\r") + 1);
@@ -136,6 +137,15 @@ std::optional<sim::RunRequest> parse(int argc, char** argv, int& threads) {
   r.resume = vm.count("resume") > 0;
   r.force = vm.count("force") > 0;
   if (r.resume && !r.init.empty()) throw UsageError("--init cannot change a resumed run");
+  // A config's init (as /parameters records it): the start, unless --init gives another; a
+  // resumed run continues from its checkpoint whatever the file says.
+  if (const auto it = r.derived.find("init"); it != r.derived.end()) {
+    if (r.init.empty() && !r.resume && it->second != gs::sim::no_init) {
+      if (it->second.empty()) throw UsageError("--config " + r.config + ": init is empty");
+      r.init = it->second;
+    }
+    r.derived.erase(it);
+  }
   if (r.resume && r.force) throw UsageError("--resume and --force exclude each other");
   // What the command line set explicitly: a resumed run checks it against the parameters it
   // began with, a run from --init against the frame it starts from.

@@ -198,17 +198,24 @@ void check_given(const Parameters& given, const RunParameters& run, const std::s
   }
 }
 
-/// The parameters of a run from `start`: its number of grains and diameters are the frame's.
+/// The parameters of a run from `start`: its number of grains and diameters are the frame's
+/// (a value given for them must be the frame's own, as a replayed --config of such a run says).
 SimParameters from_frame(SimParameters p, const Frame& start, const Parameters& given) {
-  for (const char* key : {"diameter_min", "diameter_max"})
-    if (given.count(key))
-      throw UsageError("--" + flag_of(key) + " does not apply with --init: the radii are the frame's");
   if (const auto it = given.find("grains"); it != given.end() && std::to_string(start.size()) != it->second)
     throw UsageError("--grains " + it->second + " differs from the " + std::to_string(start.size()) +
                      " grains of the --init frame");
   p.grains = static_cast<std::int64_t>(start.size());
   if (!start.radius.empty()) {
     const auto [low, high] = std::minmax_element(start.radius.begin(), start.radius.end());
+    for (const auto& [key, frame_value] : {std::pair{"diameter_min", 2.0 * *low}, std::pair{"diameter_max", 2.0 * *high}}) {
+      const auto it = given.find(key);
+      if (it == given.end()) continue;
+      char* end = nullptr;
+      const double stated = std::strtod(it->second.c_str(), &end);
+      if (!(end && *end == '\0' && std::abs(stated - frame_value) <= 1e-12 * frame_value))
+        throw UsageError("--" + flag_of(key) + " " + it->second + " differs from the --init frame's " +
+                         show(frame_value) + ": the radii are the frame's");
+    }
     p.diameter_min = 2.0 * *low;
     p.diameter_max = 2.0 * *high;
   }
@@ -342,7 +349,7 @@ Started start(const RunRequest& request, const std::string& journal) {
   check_derived(request, s.sim->scales());
   Parameters header = RunParameters{s.sim->parameters(), s.schedule}.to_parameters();
   for (const auto& [k, v] : request.provenance) header[k] = v;
-  header["init"] = request.init.empty() ? "random contact-free deposition" : request.init;
+  header["init"] = request.init.empty() ? no_init : request.init;
   header["time_step_absolute"] = show(s.sim->scales().dt);
   header["collision_time"] = show(s.sim->scales().collision_time);
   s.writer = std::make_unique<StreamWriter>(journal, header);

@@ -9,6 +9,9 @@
 
 namespace gs::sim {
 
+/// What /parameters' `init` says of a run that began from a deposition, not from a frame.
+inline constexpr const char* no_init = "random contact-free deposition";
+
 struct RunRequest {
   RunParameters parameters;  ///< physics and output schedule (ignored when resuming)
   std::string output;        ///< *.h5 archive, another name a stream, "-" a stream on stdout

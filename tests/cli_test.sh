@@ -462,6 +462,16 @@ check init-frame 0 "$sim" --init dense.h5:3 --cohesion-number 2 --strain 0.05 -q
 "$analyze" info init.h5 --json >init.json
 expect init-records-source grep -q '"init": "dense.h5:3"' init.json
 check init-bad-frame 1 "$sim" --init dense.h5:999 --strain 0.05 -q -o never2.h5
+# init in a --config file (as info --config writes it): the start; --init on the line wins.
+"$analyze" info init.h5 --config >init.ini
+check init-from-config 0 "$sim" --config init.ini --strain 0.05 -q -o init-config.h5
+"$analyze" info init-config.h5 --json >init-config.json
+expect init-from-config-records grep -q '"init": "dense.h5:3"' init-config.json
+check init-line-wins 0 "$sim" --config init.ini --init dense.h5:2 --strain 0.05 -q -o init-line.h5
+"$analyze" info init-line.h5 --json >init-line.json
+expect init-line-wins-records grep -q '"init": "dense.h5:2"' init-line.json
+"$analyze" info dense.h5 --config >deposition.ini
+check init-deposition-config 0 "$sim" --config deposition.ini --strain 0.05 -q -o init-deposition.h5
 
 # A truncated stream: every complete frame is kept and the damage is reported.
 "$sim" -N 200 --strain 0.2 --frame-every 0.05 -q -o full.gs
