@@ -71,20 +71,31 @@ class Grid {
     double sum = 0;
     const double r2 = m_reach * m_reach;
     // Each node is reached through one image of p at most (the reach is below half a side).
+    // The Gaussian factorises, exp(−dx²/2w²) exp(−dy²/2w²): one exponential per column and
+    // per row of nodes instead of one per node.
     for (int row = -1; row <= 1; ++row) {
       const Vec2 q = m_box.image(p, {0, row});
-      const long b0 = static_cast<long>(std::ceil((q.y - m_reach) / m_dy - 0.5));
-      const long b1 = static_cast<long>(std::floor((q.y + m_reach) / m_dy - 0.5));
-      for (long b = std::max(0L, b0); b <= std::min(static_cast<long>(m_ny) - 1, b1); ++b) {
-        const double dy = (b + 0.5) * m_dy - q.y;
-        for (int col = -1; col <= 1; ++col) {
-          const double x = q.x + col * m_box.length();
-          const long a0 = static_cast<long>(std::ceil((x - m_reach) / m_dx - 0.5));
-          const long a1 = static_cast<long>(std::floor((x + m_reach) / m_dx - 0.5));
-          for (long a = std::max(0L, a0); a <= std::min(static_cast<long>(m_nx) - 1, a1); ++a) {
+      const long b0 = std::max(0L, static_cast<long>(std::ceil((q.y - m_reach) / m_dy - 0.5)));
+      const long b1 = std::min(static_cast<long>(m_ny) - 1, static_cast<long>(std::floor((q.y + m_reach) / m_dy - 0.5)));
+      if (b0 > b1) continue;
+      for (int col = -1; col <= 1; ++col) {
+        const double x = q.x + col * m_box.length();
+        const long a0 = std::max(0L, static_cast<long>(std::ceil((x - m_reach) / m_dx - 0.5)));
+        const long a1 = std::min(static_cast<long>(m_nx) - 1, static_cast<long>(std::floor((x + m_reach) / m_dx - 0.5)));
+        if (a0 > a1) continue;
+        m_column.resize(static_cast<std::size_t>(a1 - a0 + 1));
+        for (long a = a0; a <= a1; ++a) {
+          const double dx = (a + 0.5) * m_dx - x;
+          m_column[static_cast<std::size_t>(a - a0)] = m_kernel == Kernel::gaussian ? std::exp(-0.5 * dx * dx / (m_width * m_width)) : dx;
+        }
+        for (long b = b0; b <= b1; ++b) {
+          const double dy = (b + 0.5) * m_dy - q.y;
+          const double row_factor = m_kernel == Kernel::gaussian ? std::exp(-0.5 * dy * dy / (m_width * m_width)) : 0.0;
+          for (long a = a0; a <= a1; ++a) {
             const double dx = (a + 0.5) * m_dx - x, d2 = dx * dx + dy * dy;
             if (d2 > r2) continue;
-            const double w = phi(std::sqrt(d2));
+            const double w = m_kernel == Kernel::gaussian ? m_column[static_cast<std::size_t>(a - a0)] * row_factor
+                                                          : lucy(std::sqrt(d2));
             if (!(w > 0)) continue;
             out.node.push_back(static_cast<std::size_t>(b) * m_nx + static_cast<std::size_t>(a));
             out.weight.push_back(w);
@@ -100,8 +111,7 @@ class Grid {
   }
 
  private:
-  double phi(double r) const {
-    if (m_kernel == Kernel::gaussian) return std::exp(-0.5 * r * r / (m_width * m_width));
+  double lucy(double r) const {
     const double s = r / m_width;
     return s >= 1 ? 0.0 : (1 + 3 * s) * (1 - s) * (1 - s) * (1 - s);
   }
@@ -110,6 +120,7 @@ class Grid {
   double m_dx, m_dy;
   Kernel m_kernel;
   double m_width, m_reach;
+  mutable std::vector<double> m_column;  ///< a factor per node column: one Grid per thread
 };
 
 /// Chunks of a frame's grains and contacts summed apart and then in order: the maps are the
@@ -181,14 +192,16 @@ void CoarseGrainedFields::add(const Frame& frame) {
     throw InputError(where + ": the kernel reaches " + show(grid.reach()) + " d, not below half the cell's smaller side (" +
                      show(0.5 * std::min(box.length(), box.height())) + " d); give a smaller --width");
   const std::size_t nodes = m.nx * m.ny, n = frame.size(), c = frame.contacts.size();
-  // Longest branch, for the points along it: one every quarter node spacing at least.
-  const double step = 0.25 * std::min(box.length() / m.nx, box.height() / m.ny);
+  // Points along a branch: one every quarter of the kernel's width (w/4 of the Gaussian, a
+  // quarter of Lucy's half cut-off), finer than the kernel varies.
+  const double step = m_o.kernel == Kernel::gaussian ? 0.25 * m_o.width : 0.125 * m_o.width;
   std::string failure;
   std::size_t most_points = 0;
 #pragma omp parallel for schedule(static, 1) reduction(max : most_points)
   for (std::size_t part = 0; part < chunks; ++part) {
     Sums& s = m_parts[part];
     s.reset(nodes);
+    const Grid local(box, m.nx, m.ny, m_o.kernel, m_o.width);  // its scratch is this thread's
     Reach r;
     bool reached = true;
     for (std::size_t k = n * part / chunks; k < n * (part + 1) / chunks && reached; ++k) {
@@ -196,7 +209,7 @@ void CoarseGrainedFields::add(const Frame& frame) {
       const double mass = frame.mass[k], area = std::numbers::pi * frame.radius[k] * frame.radius[k];
       const Vec2 dv{v.x - m_rate * (p.y - 0.5 * box.height()), v.y};
       const double kinetic[4] = {mass * dv.x * dv.x, mass * dv.x * dv.y, mass * dv.y * dv.x, mass * dv.y * dv.y};
-      reached = grid.reach_from(p, r);
+      reached = local.reach_from(p, r);
       for (std::size_t e = 0; e < r.node.size(); ++e) {
         const std::size_t at = r.node[e];
         const double w = r.weight[e];
@@ -221,7 +234,7 @@ void CoarseGrainedFields::add(const Frame& frame) {
       for (std::size_t t = 0; t < points && reached; ++t) {
         Vec2 q = a + ((t + 0.5) / points) * dr;
         box.wrap(q);
-        reached = grid.reach_from(q, r);
+        reached = local.reach_from(q, r);
         for (std::size_t e2 = 0; e2 < r.node.size(); ++e2)
           for (int u = 0; u < 4; ++u) s.contact[u][r.node[e2]] += r.weight[e2] * stress[u] / points;
       }
