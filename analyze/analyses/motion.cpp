@@ -169,10 +169,10 @@ void GrainMotion::compute(const UnwrappedFrames& frames) {
 void GrainMotion::mean_square(const UnwrappedFrames& frames, std::size_t used) {
   Summary& s = m_summary;
   const double interval = s.frame_interval;
-  const std::size_t max_lag = std::min(used - 1, static_cast<std::size_t>(std::floor(m_o.max_lag / interval + 1e-3)));
-  // Frame strains are steps apart (1.0001 frame intervals is one): lags to 10⁻³ of one.
-  const auto lag_from = static_cast<std::size_t>(std::ceil(m_o.fit_from / interval - 1e-3));
-  const auto lag_to = static_cast<std::size_t>(std::floor(m_o.fit_to / interval + 1e-3));
+  const std::size_t max_lag = std::min(used - 1, static_cast<std::size_t>(std::floor(m_o.max_lag / interval + 0.05)));
+  // Frames lie whole steps apart (1.002 frame intervals is one): lags to 5 % of an interval.
+  const auto lag_from = static_cast<std::size_t>(std::ceil(m_o.fit_from / interval - 0.05));
+  const auto lag_to = static_cast<std::size_t>(std::floor(m_o.fit_to / interval + 0.05));
   const std::size_t fit_from = std::max<std::size_t>(lag_from, 1);
   if (lag_to > max_lag || lag_to < fit_from + 2)
     throw InputError("frames every " + show(interval) + " of strain over " + show(interval * (used - 1)) +
@@ -428,8 +428,10 @@ void GrainMotion::correlate(const UnwrappedFrames& frames) {
   variance /= samples_all;
   s.distances.clear();
   s.correlation.clear();
+  // Bins with fewer than 1 % of the fullest bin's pairs (closer than grains touch) say little.
+  const double fullest = *std::max_element(count.begin(), count.end());
   for (std::size_t b = 0; b < bins; ++b) {
-    if (count[b] == 0) continue;
+    if (!(count[b] >= 0.01 * fullest) || count[b] == 0) continue;
     s.distances.push_back((b + 0.5) * m_o.bin);
     s.correlation.push_back(sum[b] / count[b] / variance);
   }
