@@ -123,6 +123,27 @@ class Grid {
   mutable std::vector<double> m_column;  ///< a factor per node column: one Grid per thread
 };
 
+/// The contact part of σ of contact e, f ⊗ r_ij (rows xx, xy, yx, yy; f the force on j from i),
+/// and its branch r_ij (minimum image); false for coincident centres.
+bool contact_tensor(const Frame& frame, std::size_t e, Vec2& branch, double (&t)[4]) {
+  const ContactList& c = frame.contacts;
+  branch = frame.box.minimum_image(frame.position[c.j[e]] - frame.position[c.i[e]]);
+  const double length = norm(branch);
+  if (!(length > 0)) return false;
+  const Vec2 n = (1.0 / length) * branch;
+  const Vec2 f = c.normal_force[e] * n + c.tangential_force[e] * perp(n);
+  t[0] = f.x * branch.x, t[1] = f.x * branch.y, t[2] = f.y * branch.x, t[3] = f.y * branch.y;
+  return true;
+}
+
+/// m δv ⊗ δv of grain k, δv about the imposed flow γ̇ (y − H/2).
+void kinetic_tensor(const Frame& frame, std::size_t k, double rate, double (&t)[4]) {
+  const Vec2 p = frame.position[k], v = frame.velocity[k];
+  const double m = frame.mass[k];
+  const Vec2 dv{v.x - rate * (p.y - 0.5 * frame.box.height()), v.y};
+  t[0] = m * dv.x * dv.x, t[1] = m * dv.x * dv.y, t[2] = m * dv.y * dv.x, t[3] = m * dv.y * dv.y;
+}
+
 /// Chunks of a frame's grains and contacts summed apart and then in order: the maps are the
 /// same bits for any number of threads.
 constexpr std::size_t chunks = 8;
@@ -131,7 +152,6 @@ constexpr std::size_t chunks = 8;
 
 double CoarseGrainedFields::integral_error(const Frame& frame, const Sums& sums, double dA) const {
   // The maps integrate to the cell's totals: their largest relative difference.
-  const Box& box = frame.box;
   const std::size_t n = frame.size(), c = frame.contacts.size();
   const auto integral = [&](const std::vector<double>& v) {
     double s = 0;
@@ -139,24 +159,17 @@ double CoarseGrainedFields::integral_error(const Frame& frame, const Sums& sums,
     return s * dA;
   };
   double area = 0, mass = 0, kin[4] = {0, 0, 0, 0}, con[4] = {0, 0, 0, 0};
+  double t[4];
   for (std::size_t k = 0; k < n; ++k) {
     area += std::numbers::pi * frame.radius[k] * frame.radius[k];
     mass += frame.mass[k];
-    const Vec2 p = frame.position[k], v = frame.velocity[k];
-    const Vec2 dv{v.x - m_rate * (p.y - 0.5 * box.height()), v.y};
-    const double t[4] = {dv.x * dv.x, dv.x * dv.y, dv.y * dv.x, dv.y * dv.y};
-    for (int q = 0; q < 4; ++q) kin[q] += frame.mass[k] * t[q];
+    kinetic_tensor(frame, k, m_rate, t);
+    for (int q = 0; q < 4; ++q) kin[q] += t[q];
   }
-  for (std::size_t e = 0; e < c; ++e) {
-    const ContactList& cl = frame.contacts;
-    const Vec2 dr = box.minimum_image(frame.position[cl.j[e]] - frame.position[cl.i[e]]);
-    const double length = norm(dr);
-    if (!(length > 0)) continue;
-    const Vec2 nrm = (1.0 / length) * dr;
-    const Vec2 f = cl.normal_force[e] * nrm + cl.tangential_force[e] * perp(nrm);
-    const double t[4] = {f.x * dr.x, f.x * dr.y, f.y * dr.x, f.y * dr.y};
-    for (int q = 0; q < 4; ++q) con[q] += t[q];
-  }
+  Vec2 branch;
+  for (std::size_t e = 0; e < c; ++e)
+    if (contact_tensor(frame, e, branch, t))
+      for (int q = 0; q < 4; ++q) con[q] += t[q];
   const auto off = [](double got, double want, double scale) { return std::abs(got - want) / scale; };
   double kin_scale = 1e-300, con_scale = 1e-300;
   for (int q = 0; q < 4; ++q) {
@@ -207,8 +220,8 @@ void CoarseGrainedFields::add(const Frame& frame) {
     for (std::size_t k = n * part / chunks; k < n * (part + 1) / chunks && reached; ++k) {
       const Vec2 p = frame.position[k], v = frame.velocity[k];
       const double mass = frame.mass[k], area = std::numbers::pi * frame.radius[k] * frame.radius[k];
-      const Vec2 dv{v.x - m_rate * (p.y - 0.5 * box.height()), v.y};
-      const double kinetic[4] = {mass * dv.x * dv.x, mass * dv.x * dv.y, mass * dv.y * dv.x, mass * dv.y * dv.y};
+      double kinetic[4];
+      kinetic_tensor(frame, k, m_rate, kinetic);
       reached = local.reach_from(p, r);
       for (std::size_t e = 0; e < r.node.size(); ++e) {
         const std::size_t at = r.node[e];
@@ -221,14 +234,11 @@ void CoarseGrainedFields::add(const Frame& frame) {
       }
     }
     for (std::size_t e = c * part / chunks; e < c * (part + 1) / chunks && reached; ++e) {
-      const ContactList& cl = frame.contacts;
-      const Vec2 a = frame.position[cl.i[e]];
-      const Vec2 dr = box.minimum_image(frame.position[cl.j[e]] - a);
+      Vec2 dr;
+      double stress[4];
+      if (!contact_tensor(frame, e, dr, stress)) continue;
+      const Vec2 a = frame.position[frame.contacts.i[e]];
       const double length = norm(dr);
-      if (!(length > 0)) continue;
-      const Vec2 nrm = (1.0 / length) * dr;
-      const Vec2 f = cl.normal_force[e] * nrm + cl.tangential_force[e] * perp(nrm);
-      const double stress[4] = {f.x * dr.x, f.x * dr.y, f.y * dr.x, f.y * dr.y};
       const auto points = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(length / step)));
       most_points = std::max(most_points, points);
       for (std::size_t t = 0; t < points && reached; ++t) {
