@@ -226,8 +226,23 @@ SimParameters from_frame(SimParameters p, const Frame& start, const Parameters& 
 
 std::string init_path(const std::string& spec) { return split_init(spec).first; }
 
+namespace {
+/// Whether another gs-sim holds the file's lock (a running run's output or journal).
+bool being_written(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return locked;
+}
+}  // namespace
+
 Frame read_init_frame(const std::string& spec) {
   const auto [path, wanted] = split_init(spec);
+  // A running run's file ends wherever its writer is: its "last frame" is not the run's.
+  if (being_written(path))
+    std::cerr << "gs-sim: warning: --init " << path << " is being written by a running gs-sim: "
+              << "starting from the last frame written so far, not the run's last\n";
   auto reader = open_reader(path);
   std::optional<Frame> last;
   long index = 0;
@@ -240,6 +255,9 @@ Frame read_init_frame(const std::string& spec) {
   if (!last)
     throw InputError(path + ": no frame " + (wanted < 0 ? std::string("at all") : std::to_string(wanted)) +
                      " (" + std::to_string(index) + " frames)");
+  if (!reader->problem().empty() && wanted < 0)
+    std::cerr << "gs-sim: warning: --init " << path << " is incomplete (" << reader->problem()
+              << "): starting from its last complete frame, " << index - 1 << "\n";
   last->validate();
   return *last;
 }

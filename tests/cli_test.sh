@@ -483,6 +483,19 @@ expect truncated-reported grep -q 'truncated\|without an end' cut.err
 "$analyze" info full.gs >full.txt
 expect truncated-frames test "$(grep '^frames' cut.txt)" = "$(grep '^frames' full.txt)"
 
+# --init of a truncated stream, and of a running run's output: each starts, and says from what.
+"$sim" --init cut.gs --strain 0.05 -q -o from-cut.h5 2>from-cut.err
+expect init-truncated-starts test $? -eq 0
+expect init-truncated-said grep -q "warning: --init cut.gs is incomplete" from-cut.err
+"$sim" -N 400 --strain 50 --frame-every 0.05 -q -o running.gs 2>/dev/null &
+writer=$!
+for _ in $(seq 100); do [ "$(stat -c %s running.gs 2>/dev/null || echo 0)" -gt 100000 ] && break; sleep 0.1; done
+"$sim" --init running.gs --strain 0.05 -q -o from-running.h5 2>from-running.err
+expect init-running-starts test $? -eq 0
+expect init-running-said grep -q "is being written by a running gs-sim" from-running.err
+kill "$writer" 2>/dev/null
+wait "$writer" 2>/dev/null
+
 # Divergence: stops naming the step, exit 1, keeps the frames written before it.
 "$sim" -N 300 --strain 8 --time-step 0.41 --pressure-damping 10 -q -o diverged.h5 2>div.err
 expect divergence-exit test $? -eq 1
