@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cerrno>
+#include <numbers>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -218,6 +219,18 @@ SimParameters from_frame(SimParameters p, const Frame& start, const Parameters& 
     }
     p.diameter_min = 2.0 * *low;
     p.diameter_max = 2.0 * *high;
+    // The cell is the frame's too: its L / H at ν = 0.8 (the deposition's L = √(A/0.8 · L/H)).
+    double area = 0.0;
+    for (double r : start.radius) area += std::numbers::pi * r * r;
+    const double aspect = 0.8 * start.box.length() * start.box.length() / area;
+    if (const auto it = given.find("aspect_ratio"); it != given.end()) {
+      char* end = nullptr;
+      const double stated = std::strtod(it->second.c_str(), &end);
+      if (!(end && *end == '\0' && std::abs(stated - aspect) <= 1e-9 * aspect))
+        throw UsageError("--aspect-ratio " + it->second + " differs from the --init frame's cell, whose L / H at "
+                         "solid fraction 0.8 is " + show(aspect) + ": the cell is the frame's");
+    }
+    p.aspect_ratio = aspect;
   }
   return p;
 }

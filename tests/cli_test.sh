@@ -470,6 +470,16 @@ expect init-from-config-records grep -q '"init": "dense.h5:3"' init-config.json
 check init-line-wins 0 "$sim" --config init.ini --init dense.h5:2 --strain 0.05 -q -o init-line.h5
 "$analyze" info init-line.h5 --json >init-line.json
 expect init-line-wins-records grep -q '"init": "dense.h5:2"' init-line.json
+# --aspect-ratio with --init: the frame's cell decides, and /parameters records its value.
+check init-aspect-refused 2 "$sim" --init dense.h5:3 --aspect-ratio 2 --strain 0.05 -q -o init-aspect.h5
+expect init-aspect-says grep -q "differs from the --init frame's cell" err.txt
+"$sim" -N 100 --aspect-ratio 2 --strain 0.02 -q -o wide.h5
+check init-aspect-from-frame 0 "$sim" --init wide.h5 --strain 0.02 -q -o from-wide.h5
+"$analyze" info from-wide.h5 --json >from-wide.json
+expect init-aspect-recorded /usr/bin/python3 -c "
+import json, sys
+a = float(json.load(open('from-wide.json'))['parameters']['aspect_ratio'])
+sys.exit(0 if abs(a - 2.0) < 1e-9 else 1)"
 "$analyze" info dense.h5 --config >deposition.ini
 check init-deposition-config 0 "$sim" --config deposition.ini --strain 0.05 -q -o init-deposition.h5
 
