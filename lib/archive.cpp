@@ -95,6 +95,8 @@ std::string ArchiveWriter::resolve_target(const std::string& path) {
   // symlink is followed (the archive goes where it points, the link stays), and a name that
   // is not a regular file (a device, a FIFO, a directory) is refused before anything is made.
   const OutputTarget target = output_target(path);
+  if (const std::string owner = target.kind.empty() ? run_file_kind(target.path) : ""; !owner.empty())
+    throw InputError(path + " is " + owner + ": writing it would lose that run; give another name");
   if (!target.kind.empty())
     throw InputError(path + " is " + target.kind +
                      ": an archive is written under a temporary name and renamed over its own, which "

@@ -1,8 +1,12 @@
 #include "whole_output.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "error.hpp"
@@ -33,6 +37,27 @@ OutputTarget output_target(const std::string& path) {
   return out;
 }
 
+std::string run_file_kind(const std::string& path, bool lock) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) return "";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return "";
+  std::string kind;
+  if (lock && ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK)
+    kind = "being written by a running gs-sim (its lock is held)";
+  char magic[6] = {};
+  if (kind.empty() && ::read(fd, magic, sizeof magic) == static_cast<ssize_t>(sizeof magic) &&
+      std::memcmp(magic, "GSCKPT", sizeof magic) == 0)
+    kind = "a gs-sim checkpoint (a killed run's state, which --resume continues)";
+  ::close(fd);
+  const std::string suffix = ".journal";
+  if (kind.empty() && path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+      fs::exists(path.substr(0, path.size() - suffix.size()) + ".checkpoint", error))
+    kind = "the journal of a killed run (its checkpoint is beside it; --resume continues it)";
+  return kind;
+}
+
 WholeOutput::WholeOutput(const std::string& path) : m_path(path) {
   const OutputTarget target = output_target(path);
   if (target.node) {
@@ -40,6 +65,8 @@ WholeOutput::WholeOutput(const std::string& path) : m_path(path) {
     return;
   }
   if (!target.kind.empty()) throw InputError(path + " is " + target.kind + ": give a file name for the output");
+  if (const std::string owner = run_file_kind(target.path); !owner.empty())
+    throw InputError(path + " is " + owner + ": writing it would lose that run; give another name");
   m_target = target.path;
   const std::filesystem::path name(m_target);
   m_temp = (name.parent_path() / ("." + name.filename().string() + ".tmp" + std::to_string(::getpid()))).string();

@@ -19,6 +19,12 @@ struct OutputTarget {
 };
 OutputTarget output_target(const std::string& path);
 
+/// What of a run a write to `path` would destroy: empty when nothing; else what it is: a file a
+/// running gs-sim holds locked (with `lock`: its output or journal), a gs-sim checkpoint (a
+/// killed run's state for --resume), or a killed run's journal (NAME.journal with
+/// NAME.checkpoint beside it). Every writer refuses these (WholeOutput, the archive writer, gs-sim).
+std::string run_file_kind(const std::string& path, bool lock = true);
+
 /// A regular file, or a name not taken yet, goes through a temporary that commit() renames onto
 /// it (onto a symlink's target: the link stays). A FIFO or a character device (/dev/null, a
 /// terminal) is written directly: it has no "complete", and a rename would replace the node. A

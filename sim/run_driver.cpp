@@ -415,6 +415,11 @@ void run(const RunRequest& request) {
                      {"--summary", request.summary}});
   if (!request.summary.empty() && !to_stdout) check_writable(request.summary);
   if (archive) (void)ArchiveWriter::resolve_target(output);  // a device or a directory: before the run
+  // Another run's checkpoint or killed journal as a stream output (its lock, if it runs, is
+  // the journal lock's to find).
+  if (!archive && !to_stdout && !request.resume)
+    if (const std::string owner = run_file_kind(output_target(output).path, false); !owner.empty())
+      throw InputError(output + " is " + owner + ": writing it would lose that run; give another name");
   std::optional<JournalLock> lock;
   if (!to_stdout) lock.emplace(journal);
   Started started;

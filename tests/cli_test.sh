@@ -624,10 +624,31 @@ expect unwritable-summary-before-the-run test ! -e summ.gs
 busy=$!
 for _ in $(seq 600); do [ -e busy.h5.checkpoint ] && break; sleep 0.1; done
 check second-run-same-output 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5
+# Writers respect another run's files: its locked journal while it runs, ...
+check cat-onto-running-journal 1 "$analyze" cat keep.gs -o busy.h5.journal
+expect cat-onto-running-journal-says grep -q "being written by a running gs-sim" err.txt
 kill -9 "$busy" 2>/dev/null
 wait "$busy" 2>/dev/null
 check fresh-over-killed-run 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5
 expect killed-run-kept test -e busy.h5.checkpoint -a -e busy.h5.journal
+# ... and its checkpoint and journal once killed: refused by gs-sim and every gs-analyze writer.
+cp busy.h5.checkpoint busy.checkpoint.orig
+cp busy.h5.journal busy.journal.orig
+check sim-onto-checkpoint 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5.checkpoint
+expect sim-onto-checkpoint-says grep -q "is a gs-sim checkpoint" err.txt
+check sim-onto-killed-journal 1 "$sim" -N 150 --strain 0.05 -q -o busy.h5.journal
+check cat-onto-checkpoint 1 "$analyze" cat keep.gs -o busy.h5.checkpoint
+check cat-onto-killed-journal 1 "$analyze" cat keep.gs -o busy.h5.journal
+expect cat-onto-killed-journal-says grep -q "the journal of a killed run" err.txt
+check pack-onto-checkpoint 1 "$analyze" pack keep.gs -o busy.h5.checkpoint
+expect killed-run-files-kept sh -c 'cmp -s busy.h5.checkpoint busy.checkpoint.orig && cmp -s busy.h5.journal busy.journal.orig'
+# a running stream output: cat onto it is refused while its writer runs.
+(exec "$sim" -N 3000 --strain 50 -q -o busy2.gs) &
+busy=$!
+for _ in $(seq 600); do [ -s busy2.gs ] && break; sleep 0.1; done
+check cat-onto-running-stream 1 "$analyze" cat keep.gs -o busy2.gs
+kill -9 "$busy" 2>/dev/null
+wait "$busy" 2>/dev/null
 check resume-other-strain 2 "$sim" --resume --strain 7 -q -o busy.h5
 # --resume checks the journal against the checkpoint before it cuts or continues anything:
 # another run's stream, a journal cut short and one with a flipped byte are refused, both files
