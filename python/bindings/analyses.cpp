@@ -7,6 +7,7 @@
 #include "correlation.hpp"
 #include "error.hpp"
 #include "frame_observables.hpp"
+#include "fields.hpp"
 #include "laws.hpp"
 #include "motion.hpp"
 #include "persistence.hpp"
@@ -349,7 +350,59 @@ d2min(window) (every grain's D2min of a window, NaN where it has none).)")
       }, py::arg("window"));
 }
 
+/// A map [ny][nx] of the node values (row-major, node b * nx + a).
+py::array_t<double> map_of(const CoarseGrainedFields::Maps& m, const std::vector<double>& v) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.ny), static_cast<py::ssize_t>(m.nx)});
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+void bind_fields(py::module_& m) {
+  py::class_<CoarseGrainedFields>(m, "Fields", R"(Coarse-grained maps (gs-analyze fields, docs/fields.md):
+accumulate(frame) for each frame, finish(), then maps() (a dict of [ny][nx] arrays: solid_fraction,
+density, velocity_x, velocity_y, and the kinetic_stress and contact_stress components xx, xy, yx, yy),
+integrating to the cell's totals to round-off.)")
+      .def(py::init([](double shear_rate, const std::string& kernel, double width, double spacing) {
+             CoarseGrainedFields::Options o;
+             o.kernel = parse_kernel(kernel);
+             o.width = width;
+             o.spacing = spacing;
+             return CoarseGrainedFields(shear_rate, o);
+           }),
+           py::arg("shear_rate"), py::arg("kernel") = "gaussian", py::arg("width") = 1.0, py::arg("spacing") = 0.0)
+      .def("accumulate", &CoarseGrainedFields::add, py::arg("frame"))
+      .def("finish", [](CoarseGrainedFields& f) -> CoarseGrainedFields& {
+        f.finish();
+        return f;
+      }, py::return_value_policy::reference_internal)
+      .def_property_readonly("too_coarse", &CoarseGrainedFields::too_coarse)
+      .def("maps", [](const CoarseGrainedFields& f) {
+        const auto& m = f.maps();
+        py::dict d;
+        d["frames"] = m.frames;
+        d["nx"] = m.nx;
+        d["ny"] = m.ny;
+        d["length"] = m.length;
+        d["mean_height"] = m.height;
+        d["kernel"] = m.kernel;
+        d["width"] = m.width;
+        d["spacing"] = m.spacing;
+        d["integral_error"] = m.integral_error;
+        d["solid_fraction"] = map_of(m, m.solid_fraction);
+        d["density"] = map_of(m, m.density);
+        d["velocity_x"] = map_of(m, m.velocity_x);
+        d["velocity_y"] = map_of(m, m.velocity_y);
+        const char* names[4] = {"xx", "xy", "yx", "yy"};
+        for (int q = 0; q < 4; ++q) {
+          d[(std::string("kinetic_stress_") + names[q]).c_str()] = map_of(m, m.kinetic_stress[q]);
+          d[(std::string("contact_stress_") + names[q]).c_str()] = map_of(m, m.contact_stress[q]);
+        }
+        return d;
+      });
+}
+
 void bind_analyses(py::module_& m) {
+  bind_fields(m);
   bind_motion(m);
   bind_tessellation(m);
   bind_correlation(m);

@@ -7,7 +7,7 @@
 
 The analyses are those gs-analyze runs (docs/python.md): RadicalTessellation,
 TessellationStatistics, Correlation, ContactPersistence, Rheology and fit_laws, FlowProfile,
-ContactClusters, VoidRegions, NetworkAnalysis, Motion, frame_observables, block_average (the error
+ContactClusters, VoidRegions, NetworkAnalysis, Motion, Fields, frame_observables, block_average (the error
 bars), damping_ratio; Box holds the Lees-Edwards conventions. They live in the compiled module granshear._core, which ./setup.sh builds into
 build/python/granshear/ (GRANSHEAR_BUILD names another build directory).
 
@@ -44,13 +44,13 @@ def _load_core():
 
 
 _core = _load_core()
-from ._core import (Box, ContactClusters, ContactPersistence, Correlation, FlowProfile,  # noqa: E402
+from ._core import (Box, ContactClusters, ContactPersistence, Correlation, Fields, FlowProfile,  # noqa: E402
                     Frame, InputError, Motion, NetworkAnalysis, RadicalTessellation, Rheology, Run,
                     TessellationStatistics, VoidRegions, block_average, damping_ratio, fit_laws,
                     frame_observables)
 
 __version__ = _core.__version__
-__all__ = ["Box", "ContactClusters", "ContactPersistence", "Correlation", "FlowProfile", "Frame",
+__all__ = ["Box", "ContactClusters", "ContactPersistence", "Correlation", "Fields", "FlowProfile", "Frame",
            "InputError", "Motion", "NetworkAnalysis", "RadicalTessellation", "Rheology", "Run",
            "TessellationStatistics", "VoidRegions", "block_average", "damping_ratio", "fit_laws",
            "frame_observables"]

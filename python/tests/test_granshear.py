@@ -137,6 +137,21 @@ def test_motion_matches_motion(run_path):
     assert summary["diffusion"]["D_yy"] > 0 and len(motion.d2min(0)) == len(frame)
 
 
+def test_fields_match_fields(run_path, tmp_path):
+    import h5py
+    out = tmp_path / "fields.h5"
+    report = command("fields", run_path, "--from-strain", START, "-o", out)
+    fields = gs.Fields(gs.Run(run_path).shear_rate)
+    for frame in frames_from(run_path, START):
+        fields.accumulate(frame)
+    maps = fields.finish().maps()
+    with h5py.File(out) as f:
+        assert np.array_equal(maps["solid_fraction"], f["fields/solid_fraction"][:])
+        assert np.array_equal(maps["contact_stress_xy"], f["fields/contact_stress"][:, :, 0, 1])
+    assert maps["nx"] == report["nx"] and same(maps["integral_error"], report["integral_error"])
+    assert maps["integral_error"] < 1e-12  # the maps integrate to the cell's totals
+
+
 def test_rheology_profile_and_laws_match_the_commands(run_path):
     report = command("rheology", run_path)
     run = gs.Run(run_path)
