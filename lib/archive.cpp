@@ -27,6 +27,17 @@ const Dataset& find(std::string_view path) {
     if (d.path == path) return d;
   throw std::logic_error("schema has no dataset " + std::string(path));
 }
+
+std::string_view h5md_unit(std::string_view units) {
+  // clang-format off
+  static constexpr std::pair<std::string_view, std::string_view> table[] = {
+      {"1", ""}, {"d", "d"}, {"m", "m"}, {"sqrt(m/P)", "t"}, {"sqrt(P/m)", "t-1"}, {"d sqrt(P/m)", "d t-1"},
+      {"P", "m t-2"}, {"P d", "d m t-2"}, {"P d^2", "d2 m t-2"}};
+  // clang-format on
+  for (const auto& [ours, h5md] : table)
+    if (ours == units) return h5md;
+  throw std::logic_error("no H5MD unit string for units " + std::string(units));
+}
 }  // namespace schema
 
 namespace {
@@ -125,6 +136,11 @@ ArchiveWriter::ArchiveWriter(const std::string& path, const Parameters& paramete
     auto creator = h5::create_group(f, "/h5md/creator");
     h5::write_string_attribute(creator.get(), "name", "granshear");
     h5::write_string_attribute(creator.get(), "version", granshear_version);
+    // H5MD 1.1's units module: every dimensional dataset carries a `unit` in this system.
+    auto modules = h5::create_group(f, "/h5md/modules");
+    auto units = h5::create_group(f, "/h5md/modules/units");
+    h5::write_int_attribute(units.get(), "version", {1, 0});
+    h5::write_string_attribute(units.get(), "system", std::string(schema::unit_system));
   }
   auto group = h5::create_group(f, "/parameters");
   for (const auto& [key, value] : parameters) h5::write_string_attribute(group.get(), key, value);
@@ -184,6 +200,8 @@ void ArchiveWriter::create_series(Series series) {
     set.dataset = h5::Handle(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(),
                                         lcpl.get(), dcpl.get(), H5P_DEFAULT),
                              H5Dclose, m_temp + ": cannot create dataset " + path);
+    if (const auto unit = schema::h5md_unit(d.units); !unit.empty())
+      h5::write_string_attribute(set.dataset.get(), "unit", std::string(unit));
     m_sets.emplace(d.path, std::move(set));
   }
   // H5MD: every element of a series shares the clock's step and time through hard links.
@@ -270,6 +288,8 @@ void ArchiveWriter::write(const Frame& frame) {
       h5::Handle set(H5Dcreate2(f, path.c_str(), file_type(d.type), space.get(), H5P_DEFAULT,
                                 dcpl.get(), H5P_DEFAULT),
                      H5Dclose, m_temp + ": cannot create dataset " + path);
+      if (const auto unit = schema::h5md_unit(d.units); !unit.empty())
+        h5::write_string_attribute(set.get(), "unit", std::string(unit));
       const void* data = visit_array(m_fixed, a, [](const auto& v) { return static_cast<const void*>(v.data()); });
       if (n > 0)
         h5::check(H5Dwrite(set.get(), memory_type(d.type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data),

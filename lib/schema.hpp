@@ -73,4 +73,15 @@ inline constexpr std::string_view type_name(Type t) {
 /// Looks a dataset up by path; the table is small, a linear scan is clearer than a map.
 const Dataset& find(std::string_view path);
 
+/// The H5MD 1.1 unit string of a dataset's units (the units module's grammar: unit symbols,
+/// each with an optional non-zero integer power, separated by spaces) in the reduced system
+/// d (mean grain diameter), m (mean grain mass), t = sqrt(m/P) (P the imposed pressure, a force
+/// per length in 2D, so P = m t-2); empty for a dimensionless quantity ("1"). Throws
+/// std::logic_error for units the table does not know.
+std::string_view h5md_unit(std::string_view units);
+/// The units module's `system` attribute: what d, m and t are.
+inline constexpr std::string_view unit_system =
+    "granshear reduced units: d = mean grain diameter, m = mean grain mass, t = sqrt(m/P) with P the imposed "
+    "pressure (force per length); P = m t-2";
+
 }  // namespace gs::schema

@@ -83,6 +83,17 @@ expect no-partial-output test ! -e x.h5
 expect pipe-pack test -s piped.h5
 # The archive follows H5MD 1.1 as a generic reader checks it (tests/h5md_check.py, h5py).
 expect h5md-rules /usr/bin/python3 "$here/h5md_check.py" piped.h5
+# ... and the check can fail: a velocity unit of a length, a unit outside the grammar.
+cp piped.h5 wrong-unit.h5
+/usr/bin/python3 -c "
+import h5py
+with h5py.File('wrong-unit.h5', 'r+') as f:
+    f['particles/disks/velocity/value'].attrs['unit'] = 'd'
+    f['particles/disks/radius'].attrs['unit'] = 'd^2'
+"
+/usr/bin/python3 "$here/h5md_check.py" wrong-unit.h5 >wrong-unit.txt
+expect h5md-wrong-unit test $? -eq 1
+expect h5md-wrong-unit-named sh -c 'grep -q "velocity/value: unit .d., expected .d t-1." wrong-unit.txt && grep -q "breaks the unit grammar" wrong-unit.txt'
 # An archive is renamed over its name: what is not a regular file there is refused (a FIFO and a
 # directory made here, nothing written to them), a symlink is followed and stays a link; gs-sim
 # refuses before its run, not after it.

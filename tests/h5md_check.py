@@ -14,14 +14,50 @@ Rules checked (H5MD 1.1, "H5MD format specification"):
   * particle elements (position, velocity, ...) have value shape (T, N, D) or (T, N), N the
     group's particle count; time-independent elements (datasets such as radius, mass, id) have N
     rows;
-  * /observables: each entry a time-dependent element or a dataset.
+  * /observables: each entry a time-dependent element or a dataset;
+  * the units module (/h5md/modules/units, attributes version and system): every `unit`
+    attribute a string of unit factors separated by spaces, each a symbol with an optional
+    non-zero integer power; and, with the module, each particle and observable value dataset of
+    a dimensional quantity, and each time dataset, carrying one (EXPECTED_UNITS below: the
+    quantities' dimensions, so that a wrong unit fails too).
 """
+import re
 import sys
 
 import h5py
 import numpy as np
 
 problems = []
+
+# The dimensions of what an archive stores, in the reduced units d, m, t (docs/trajectory-format.md).
+EXPECTED_UNITS = {
+    "particles/disks/position/value": "d", "particles/disks/position/time": "t",
+    "particles/disks/velocity/value": "d t-1", "particles/disks/angular_velocity/value": "t-1",
+    "particles/disks/radius": "d", "particles/disks/mass": "m", "particles/disks/box/edges/value": "d",
+    "observables/pressure/value": "m t-2", "observables/stress/value": "m t-2",
+    "observables/height/value": "d", "observables/kinetic_energy/value": "d2 m t-2",
+    "contacts/normal_force": "d m t-2", "contacts/overlap": "d",
+}
+UNIT = re.compile(r"^[A-Za-z]+(-?[1-9][0-9]*)?( [A-Za-z]+(-?[1-9][0-9]*)?)*$")
+
+
+def check_units(f):
+    units = f.get("h5md/modules/units")
+    if units is None:
+        return
+    require(is_string(units.attrs.get("system")) and "version" in units.attrs, "/h5md/modules/units: no system or version")
+
+    def visit(name, item):
+        unit = item.attrs.get("unit")
+        if unit is not None:
+            text = unit.decode() if isinstance(unit, bytes) else str(unit)
+            require(UNIT.match(text) is not None, f"/{name}: unit {text!r} breaks the unit grammar")
+    f.visititems(visit)
+    for name, expected in EXPECTED_UNITS.items():
+        if name in f:
+            unit = f[name].attrs.get("unit")
+            text = unit.decode() if isinstance(unit, bytes) else unit
+            require(text == expected, f"/{name}: unit {text!r}, expected {expected!r}")
 
 
 def require(condition, text):
@@ -93,6 +129,8 @@ def main(path):
         for name, item in f.get("observables", {}).items():
             if isinstance(item, h5py.Group):
                 check_element(f"/observables/{name}", item)
+        check_units(f)
+        require("h5md/modules/units" in f, "/h5md/modules/units: the archive states no units")
     for p in problems:
         print("h5md:", p)
     print(f"h5md: {path}: {'follows' if not problems else 'breaks'} the H5MD 1.1 rules checked")
