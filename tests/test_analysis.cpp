@@ -320,3 +320,28 @@ TEST(Correlation, GrainPairEstimatorSeesSmoothFieldsAndIgnoresNoise) {
   EXPECT_THROW(a.add(f, std::vector<double>(3, 0.7)), InputError);
   EXPECT_THROW(GrainCorrelation(0.0, 5.0), UsageError);
 }
+
+// block_average's error on a series correlated over many samples (an AR(1) process of
+// correlation time 15 samples, τ_int = 29, 600 samples: about 20 independent ones, as a run's
+// cluster sizes at η = 50): the mean lies within two error bars of the true mean in most of
+// 400 series; below the nominal 95 %, as any error taken from one series this short is.
+TEST(Statistics, BlockAverageCoversSeriesOfTwentyIndependentSamples) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const double phi = std::exp(-1.0 / 15.0);
+  int covered = 0;
+  const int series = 400;
+  for (int s = 0; s < series; ++s) {
+    std::vector<double> x(600);
+    double v = noise(rng) / std::sqrt(1 - phi * phi);
+    for (double& e : x) {
+      v = phi * v + noise(rng);
+      e = v;
+    }
+    const Estimate b = gs::analyze::block_average(x);
+    covered += std::abs(b.mean) < 2 * b.error;
+  }
+  const double rate = double(covered) / series;
+  EXPECT_GT(rate, 0.85) << rate;
+  EXPECT_LT(rate, 0.97) << rate;
+}
