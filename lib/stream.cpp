@@ -224,6 +224,14 @@ std::uint64_t StreamWriter::flush() {
   return m_bytes;
 }
 
+void StreamWriter::note_incomplete(const std::string& problem) {
+  if (m_noted || !m_file) return;  // the first problem stands
+  m_buffer.clear();
+  ByteWriter(m_buffer).put_string<std::uint32_t>(problem.substr(0, 4096));
+  put_record(RecordTag::incomplete, m_buffer);
+  m_noted = true;
+}
+
 void StreamWriter::close() {
   if (!m_file) return;
   m_buffer.clear();
@@ -378,6 +386,12 @@ std::optional<Record> StreamReader::next() {
           Observables o = decode_observables(m_payload);
           m_order.check(o.step, o.time, o.strain, 0, false);
           return o;
+        }
+        case RecordTag::incomplete: {
+          ByteReader in(m_payload, "incomplete record");
+          const std::string text = in.get_string<std::uint32_t>(4096);
+          if (m_noted.empty()) m_noted = "a copy of an incomplete source (" + text + ")";
+          continue;
         }
         default:
           throw InputError("unknown record tag " + std::to_string(static_cast<std::uint32_t>(tag)));

@@ -19,12 +19,14 @@
 namespace gs {
 
 inline constexpr std::uint32_t stream_major_version = 1;
-/// Minor version 1 added the image counts (an optional array after ν_i); version 0 streams
-/// read as frames without them.
+/// Minor version 1 added the image counts (an optional array after ν_i) and the incomplete
+/// record; version 0 streams read as frames without them.
 inline constexpr std::uint32_t stream_minor_version = 1;
 inline constexpr char stream_magic[8] = {'G', 'S', 'S', 'T', 'R', 'M', '\r', '\n'};
 
-enum class RecordTag : std::uint32_t { parameters = 1, frame = 2, observables = 3, end = 0x454e44 };
+/// `incomplete` (minor version 1): the stream is a copy of a damaged or cut source, whose
+/// problem the record's text names; a reader reports the stream incomplete.
+enum class RecordTag : std::uint32_t { parameters = 1, frame = 2, observables = 3, incomplete = 4, end = 0x454e44 };
 
 std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
 
@@ -53,6 +55,9 @@ class StreamWriter final : public TrajectoryWriter {
   void write(const Observables& observables) override;
   using TrajectoryWriter::write;
   void close() override;
+  /// Marks the stream a copy of a damaged source (an incomplete record, once): readers of it
+  /// report it incomplete, through pipes too.
+  void note_incomplete(const std::string& problem) override;
   /// Flushes and returns the number of bytes written so far (journal checkpoints use it).
   std::uint64_t flush();
 
@@ -65,6 +70,7 @@ class StreamWriter final : public TrajectoryWriter {
   std::FILE* m_file = nullptr;
   std::uint64_t m_records = 0;
   std::uint64_t m_bytes = 0;
+  bool m_noted = false;
   std::vector<unsigned char> m_buffer;
 };
 
@@ -78,7 +84,8 @@ class StreamReader final : public TrajectoryReader {
 
   const Parameters& parameters() const override { return m_parameters; }
   std::optional<Record> next() override;
-  const std::string& problem() const override { return m_problem; }
+  /// The damage met, else what an incomplete record says, else empty.
+  const std::string& problem() const override { return m_problem.empty() ? m_noted : m_problem; }
   const std::string& source() const override { return m_name; }
   /// Complete records read so far, the parameters record included.
   std::uint64_t record_count() const { return m_records; }
@@ -102,6 +109,7 @@ class StreamReader final : public TrajectoryReader {
   std::uint64_t m_records = 0;
   std::uint64_t m_good_bytes = 0;
   std::uint32_t m_minor = 0;
+  std::string m_noted;  ///< an incomplete record's text
   FrameOrder m_order;
   std::vector<unsigned char> m_payload;
 };

@@ -504,6 +504,20 @@ expect truncated-reported grep -q 'truncated\|without an end' cut.err
 "$analyze" info full.gs >full.txt
 expect truncated-frames test "$(grep '^frames' cut.txt)" = "$(grep '^frames' full.txt)"
 
+# Copies of a damaged source say so, through pipes too: cat to a stream, cat | pack, tessellate -o.
+"$analyze" cat cut.gs -o copy-of-cut.gs 2>/dev/null
+"$analyze" info copy-of-cut.gs >copy-of-cut.txt 2>/dev/null
+expect cat-copy-incomplete grep -q "^complete  *no: a copy of an incomplete source (cut.gs: " copy-of-cut.txt
+"$analyze" cat cut.gs -o - 2>/dev/null | "$analyze" pack - -o piped-cut.h5 2>/dev/null
+"$analyze" info piped-cut.h5 >piped-cut.txt 2>/dev/null
+expect pipe-copy-incomplete grep -q "^complete  *no: .*cut.gs" piped-cut.txt
+"$analyze" tessellate cut.gs -o tess-cut.gs >/dev/null 2>&1
+"$analyze" info tess-cut.gs >tess-cut.txt 2>/dev/null
+expect tessellate-copy-incomplete grep -q "^complete  *no: a copy of an incomplete source" tess-cut.txt
+"$analyze" cat full.gs -o copy-of-full.gs
+"$analyze" info copy-of-full.gs >copy-of-full.txt
+expect cat-copy-complete grep -q "^complete  *yes" copy-of-full.txt
+
 # --init of a truncated stream, and of a running run's output: each starts, and says from what.
 "$sim" --init cut.gs --strain 0.05 -q -o from-cut.h5 2>from-cut.err
 expect init-truncated-starts test $? -eq 0

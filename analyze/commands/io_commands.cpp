@@ -127,7 +127,7 @@ int info(int argc, char** argv) {
 namespace {
 
 /// Copies every stride-th frame of records [first, last) (and the observables between them) to
-/// a writer.
+/// a writer, and the source's incompleteness with them (a copy of a damaged run says so).
 void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first, long last,
                   long stride = 1) {
   long index = 0;
@@ -140,6 +140,7 @@ void copy_records(TrajectoryReader& reader, TrajectoryWriter& writer, long first
       writer.write(std::get<Observables>(*record));
     }
   }
+  if (!reader.problem().empty()) writer.note_incomplete(reader.source() + ": " + reader.problem());
 }
 
 /// The frames [first, last) every `stride` that --frames selects from `input`. A file's frames
@@ -189,7 +190,6 @@ int pack(int argc, char** argv) {
   layout.compress = vm.count("compress") > 0;
   ArchiveWriter writer(output, reader->parameters(), layout);
   copy_records(*reader, writer, 0, std::numeric_limits<long>::max());
-  if (!reader->problem().empty()) writer.note_incomplete(reader->source() + ": " + reader->problem());
   writer.close();
   report_tail(*reader);
   return exit_ok;
