@@ -256,13 +256,6 @@ bool ArchiveWriter::carries(std::string_view dataset) const {
   return std::find(m_optional.begin(), m_optional.end(), dataset) != m_optional.end();
 }
 
-namespace {
-/// What an optional array of a frame is called in a message.
-std::string optional_name(std::string_view dataset) {
-  return dataset.find("image") != std::string_view::npos ? "image counts" : "local solid fraction";
-}
-}  // namespace
-
 void ArchiveWriter::write(const Frame& frame) {
   if (!m_file) throw InputError("write to closed archive " + m_path);
   const hid_t f = m_file.get();
@@ -308,8 +301,8 @@ void ArchiveWriter::write(const Frame& frame) {
       if (!a.optional) continue;
       const bool has = !visit_array(frame, a, [](const auto& v) { return v.empty(); });
       if (has != carries(a.dataset))
-        throw InputError(m_path + ": frame at step " + std::to_string(frame.step) + (has ? " adds" : " lacks") +
-                         " the " + optional_name(a.dataset) + " of the first frame");
+        throw InputError(m_path + ": frame at step " + std::to_string(frame.step) + (has ? " has " : " lacks ") +
+                         std::string(a.dataset) + (has ? ", which the first frame lacks" : ", which the first frame has"));
     }
     for (const FrameArray& a : frame_arrays)
       if (a.fixed && !visit_arrays(m_fixed, frame, a, [](const auto& kept, const auto& given) { return kept == given; }))

@@ -53,6 +53,11 @@ int crossings(double n) {
 }
 }  // namespace
 
+double offset_change(double raw, double expected, double length) {
+  const double change = raw - length * std::round((raw - expected) / length);
+  return std::abs(change - expected) < 0.25 * length ? change : NAN;
+}
+
 Crossings Box::wrap_slow(Vec2& r) const {
   Crossings c;
   const double ny = std::floor(r.y / m_height);

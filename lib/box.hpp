@@ -23,6 +23,12 @@ struct ImageShift {
   friend constexpr ImageShift operator-(ImageShift p, ImageShift q) { return {p.col - q.col, p.row - q.row}; }
 };
 
+/// Of the changes of a Lees–Edwards offset between two moments that differ from `raw` by
+/// multiples of L (δ is kept in [−L/2, L/2), LAMMPS flips its tilt), the one nearest `expected`
+/// (what the shear rate gives, γ̇ H Δt); NaN when even that one is a quarter of L or more from
+/// it: moments too far apart to follow the cell.
+double offset_change(double raw, double expected, double length);
+
 /// Cell of length L (x, fixed) and height H (y, breathing) with Lees–Edwards offset δ.
 ///
 /// Conventions (docs/notation.md):

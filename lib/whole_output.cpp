@@ -37,20 +37,26 @@ OutputTarget output_target(const std::string& path) {
   return out;
 }
 
+bool held_by_a_writer(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
 std::string run_file_kind(const std::string& path, bool lock) {
   namespace fs = std::filesystem;
   std::error_code error;
   if (!fs::is_regular_file(path, error)) return "";
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return "";
+  if (lock && held_by_a_writer(path)) return "being written by a running gs-sim (its lock is held)";
   std::string kind;
-  if (lock && ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK)
-    kind = "being written by a running gs-sim (its lock is held)";
-  char magic[6] = {};
-  if (kind.empty() && ::read(fd, magic, sizeof magic) == static_cast<ssize_t>(sizeof magic) &&
-      std::memcmp(magic, "GSCKPT", sizeof magic) == 0)
-    kind = "a gs-sim checkpoint (a killed run's state, which --resume continues)";
-  ::close(fd);
+  if (const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    char magic[6] = {};
+    if (::read(fd, magic, sizeof magic) == static_cast<ssize_t>(sizeof magic) && std::memcmp(magic, "GSCKPT", sizeof magic) == 0)
+      kind = "a gs-sim checkpoint (a killed run's state, which --resume continues)";
+    ::close(fd);
+  }
   const std::string suffix = ".journal";
   if (kind.empty() && path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0 &&
       fs::exists(path.substr(0, path.size() - suffix.size()) + ".checkpoint", error))

@@ -19,6 +19,9 @@ struct OutputTarget {
 };
 OutputTarget output_target(const std::string& path);
 
+/// Whether another process holds the file's lock (flock): a running gs-sim's output or journal.
+bool held_by_a_writer(const std::string& path);
+
 /// What of a run a write to `path` would destroy: empty when nothing; else what it is: a file a
 /// running gs-sim holds locked (with `lock`: its output or journal), a gs-sim checkpoint (a
 /// killed run's state for --resume), or a killed run's journal (NAME.journal with

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cerrno>
-#include <numbers>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -20,10 +19,12 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 
 #include "archive.hpp"
 #include "error.hpp"
+#include "run.hpp"
 #include "simulation.hpp"
 #include "stream.hpp"
 #include "trajectory.hpp"
@@ -206,30 +207,25 @@ SimParameters from_frame(SimParameters p, const Frame& start, const Parameters& 
     throw UsageError("--grains " + it->second + " differs from the " + std::to_string(start.size()) +
                      " grains of the --init frame");
   p.grains = static_cast<std::int64_t>(start.size());
+  // A value given for what the frame decides must be the frame's own (to text precision).
+  const auto frames_own = [&](const char* key, double value, double tolerance, const std::string& what) {
+    if (!given.count(key)) return;
+    if (!(std::abs(numeric_parameter(given, key, NAN) - value) <= tolerance * value))
+      throw UsageError("--" + flag_of(key) + " " + given.at(key) + " differs from the --init frame's " + what + " " +
+                       show(value) + ": " + (std::string(key) == "aspect_ratio" ? "the cell" : "the radii") +
+                       " are the frame's");
+  };
   if (!start.radius.empty()) {
     const auto [low, high] = std::minmax_element(start.radius.begin(), start.radius.end());
-    for (const auto& [key, frame_value] : {std::pair{"diameter_min", 2.0 * *low}, std::pair{"diameter_max", 2.0 * *high}}) {
-      const auto it = given.find(key);
-      if (it == given.end()) continue;
-      char* end = nullptr;
-      const double stated = std::strtod(it->second.c_str(), &end);
-      if (!(end && *end == '\0' && std::abs(stated - frame_value) <= 1e-12 * frame_value))
-        throw UsageError("--" + flag_of(key) + " " + it->second + " differs from the --init frame's " +
-                         show(frame_value) + ": the radii are the frame's");
-    }
+    frames_own("diameter_min", 2.0 * *low, 1e-12, "smallest diameter");
+    frames_own("diameter_max", 2.0 * *high, 1e-12, "largest diameter");
     p.diameter_min = 2.0 * *low;
     p.diameter_max = 2.0 * *high;
     // The cell is the frame's too: its L / H at ν = 0.8 (the deposition's L = √(A/0.8 · L/H)).
     double area = 0.0;
     for (double r : start.radius) area += std::numbers::pi * r * r;
     const double aspect = 0.8 * start.box.length() * start.box.length() / area;
-    if (const auto it = given.find("aspect_ratio"); it != given.end()) {
-      char* end = nullptr;
-      const double stated = std::strtod(it->second.c_str(), &end);
-      if (!(end && *end == '\0' && std::abs(stated - aspect) <= 1e-9 * aspect))
-        throw UsageError("--aspect-ratio " + it->second + " differs from the --init frame's cell, whose L / H at "
-                         "solid fraction 0.8 is " + show(aspect) + ": the cell is the frame's");
-    }
+    frames_own("aspect_ratio", aspect, 1e-9, "cell, whose L / H at solid fraction 0.8 is");
     p.aspect_ratio = aspect;
   }
   return p;
@@ -239,21 +235,10 @@ SimParameters from_frame(SimParameters p, const Frame& start, const Parameters& 
 
 std::string init_path(const std::string& spec) { return split_init(spec).first; }
 
-namespace {
-/// Whether another gs-sim holds the file's lock (a running run's output or journal).
-bool being_written(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-  ::close(fd);
-  return locked;
-}
-}  // namespace
-
 Frame read_init_frame(const std::string& spec) {
   const auto [path, wanted] = split_init(spec);
   // A running run's file ends wherever its writer is: its "last frame" is not the run's.
-  if (being_written(path))
+  if (held_by_a_writer(path))
     std::cerr << "gs-sim: warning: --init " << path << " is being written by a running gs-sim: "
               << "starting from the last frame written so far, not the run's last\n";
   auto reader = open_reader(path);

@@ -73,37 +73,35 @@ class Grid {
     // Each node is reached through one image of p at most (the reach is below half a side).
     // The Gaussian factorises, exp(−dx²/2w²) exp(−dy²/2w²): one exponential per column and
     // per row of nodes instead of one per node.
-    for (int row = -1; row <= 1; ++row) {
-      const Vec2 q = m_box.image(p, {0, row});
+    const bool gaussian = m_kernel == Kernel::gaussian;
+    m_box.for_each_image(1, 1, [&](ImageShift t) {
+      const Vec2 q = m_box.image(p, t);
       const long b0 = std::max(0L, static_cast<long>(std::ceil((q.y - m_reach) / m_dy - 0.5)));
       const long b1 = std::min(static_cast<long>(m_ny) - 1, static_cast<long>(std::floor((q.y + m_reach) / m_dy - 0.5)));
-      if (b0 > b1) continue;
-      for (int col = -1; col <= 1; ++col) {
-        const double x = q.x + col * m_box.length();
-        const long a0 = std::max(0L, static_cast<long>(std::ceil((x - m_reach) / m_dx - 0.5)));
-        const long a1 = std::min(static_cast<long>(m_nx) - 1, static_cast<long>(std::floor((x + m_reach) / m_dx - 0.5)));
-        if (a0 > a1) continue;
+      const long a0 = std::max(0L, static_cast<long>(std::ceil((q.x - m_reach) / m_dx - 0.5)));
+      const long a1 = std::min(static_cast<long>(m_nx) - 1, static_cast<long>(std::floor((q.x + m_reach) / m_dx - 0.5)));
+      if (b0 > b1 || a0 > a1) return;
+      if (gaussian) {
         m_column.resize(static_cast<std::size_t>(a1 - a0 + 1));
         for (long a = a0; a <= a1; ++a) {
-          const double dx = (a + 0.5) * m_dx - x;
-          m_column[static_cast<std::size_t>(a - a0)] = m_kernel == Kernel::gaussian ? std::exp(-0.5 * dx * dx / (m_width * m_width)) : dx;
-        }
-        for (long b = b0; b <= b1; ++b) {
-          const double dy = (b + 0.5) * m_dy - q.y;
-          const double row_factor = m_kernel == Kernel::gaussian ? std::exp(-0.5 * dy * dy / (m_width * m_width)) : 0.0;
-          for (long a = a0; a <= a1; ++a) {
-            const double dx = (a + 0.5) * m_dx - x, d2 = dx * dx + dy * dy;
-            if (d2 > r2) continue;
-            const double w = m_kernel == Kernel::gaussian ? m_column[static_cast<std::size_t>(a - a0)] * row_factor
-                                                          : lucy(std::sqrt(d2));
-            if (!(w > 0)) continue;
-            out.node.push_back(static_cast<std::size_t>(b) * m_nx + static_cast<std::size_t>(a));
-            out.weight.push_back(w);
-            sum += w;
-          }
+          const double dx = (a + 0.5) * m_dx - q.x;
+          m_column[static_cast<std::size_t>(a - a0)] = std::exp(-0.5 * dx * dx / (m_width * m_width));
         }
       }
-    }
+      for (long b = b0; b <= b1; ++b) {
+        const double dy = (b + 0.5) * m_dy - q.y;
+        const double row_factor = gaussian ? std::exp(-0.5 * dy * dy / (m_width * m_width)) : 0.0;
+        for (long a = a0; a <= a1; ++a) {
+          const double dx = (a + 0.5) * m_dx - q.x, d2 = dx * dx + dy * dy;
+          if (d2 > r2) continue;
+          const double w = gaussian ? m_column[static_cast<std::size_t>(a - a0)] * row_factor : lucy(std::sqrt(d2));
+          if (!(w > 0)) continue;
+          out.node.push_back(static_cast<std::size_t>(b) * m_nx + static_cast<std::size_t>(a));
+          out.weight.push_back(w);
+          sum += w;
+        }
+      }
+    });
     if (!(sum > 0)) return false;
     const double scale = 1.0 / (sum * node_area());
     for (double& w : out.weight) w *= scale;

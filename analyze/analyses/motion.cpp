@@ -27,8 +27,15 @@ const char* affine_flow_name(AffineFlow flow) {
 
 // --- unwrapped centres ------------------------------------------------------------------------
 
+std::vector<Vec2> UnwrappedFrames::in_cell(std::size_t f) const {
+  std::vector<Vec2> out(m_position.begin() + static_cast<std::ptrdiff_t>(f * m_grains),
+                        m_position.begin() + static_cast<std::ptrdiff_t>((f + 1) * m_grains));
+  for (Vec2& r : out) m_boxes[f].wrap(r);
+  return out;
+}
+
 Vec2 affine_image(const UnwrappedFrames& frames, std::size_t a, std::size_t b, Vec2 r) {
-  const double ha = frames.height()[a], hb = frames.height()[b];
+  const double ha = frames.box(a).height(), hb = frames.box(b).height();
   return {r.x + (r.y / ha - 0.5) * (frames.offset()[b] - frames.offset()[a]), r.y * hb / ha};
 }
 
@@ -37,11 +44,13 @@ void UnwrappedFrames::add(const Frame& frame) {
   const std::size_t f = m_strain.size();
   if (f == 0) {
     m_grains = frame.size();
-    m_length = frame.box.length();
     m_ids = frame.id;
     m_reconstructed = frame.image.empty();
     m_offset.push_back(frame.box.offset());
   } else {
+    if (frame.box.length() != m_boxes.front().length())
+      throw InputError(where + ": the cell length changed from " + show(m_boxes.front().length()) + " to " +
+                       show(frame.box.length()) + " (a Lees-Edwards cell keeps L)");
     if (frame.size() != m_grains || frame.id != m_ids)
       throw InputError(where + ": other grains than the first frame's (" + std::to_string(frame.size()) + " against " +
                        std::to_string(m_grains) + "): motion follows the same grains");
@@ -51,16 +60,16 @@ void UnwrappedFrames::add(const Frame& frame) {
       throw InputError(where + ": strain " + show(frame.strain) + " does not follow " + show(m_strain.back()));
     // δ's change, unwrapped: of the changes that differ by multiples of L, the one nearest what
     // the strain gives (∫γ̇ H dt ≈ Δγ (H_a + H_b)/2).
-    const double predicted = (frame.strain - m_strain.back()) * 0.5 * (frame.box.height() + m_height.back());
-    double change = frame.box.offset() - m_boxes.back().offset();
-    change += m_length * std::nearbyint((predicted - change) / m_length);
-    if (!(std::abs(change - predicted) < 0.25 * m_length))
-      throw InputError(where + ": the Lees-Edwards offset moved by " + show(change) + " where the strain moves it by " +
+    const Box& before = m_boxes.back();
+    const double predicted = (frame.strain - m_strain.back()) * 0.5 * (frame.box.height() + before.height());
+    const double raw = frame.box.offset() - before.offset();
+    const double change = offset_change(raw, predicted, before.length());
+    if (!std::isfinite(change))
+      throw InputError(where + ": the Lees-Edwards offset moved by " + show(raw) + " (modulo L) where the strain moves it by " +
                        show(predicted) + ": frames too sparse to follow the cell");
     m_offset.push_back(m_offset.back() + change);
   }
   m_strain.push_back(frame.strain);
-  m_height.push_back(frame.box.height());
   m_boxes.push_back(frame.box);
   m_position.resize((f + 1) * m_grains);
   Vec2* here = &m_position[f * m_grains];
@@ -69,7 +78,7 @@ void UnwrappedFrames::add(const Frame& frame) {
     return;
   }
   // Reconstruction: the image of each centre nearest where the mean flow takes it.
-  const double limit = 0.25 * std::min(m_length, frame.box.height());
+  const double limit = 0.25 * std::min(frame.box.length(), frame.box.height());
   for (std::size_t k = 0; k < m_grains; ++k) {
     const Vec2 expected = affine_image(*this, f - 1, f, at(f - 1, k));
     const Vec2 step = frame.box.minimum_image(frame.position[k] - expected);
@@ -120,11 +129,11 @@ void displacements(const UnwrappedFrames& u, std::size_t a, std::size_t b, Affin
     // x displacement about the best line c + m s of s = y/H_a (added back to the imposed one).
     double ss = 0, sx = 0, sss = 0, ssx = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double s = u.at(a, k).y / u.height()[a], x = out[k].x;
+      const double s = u.at(a, k).y / u.box(a).height(), x = out[k].x;
       ss += s; sx += x; sss += s * s; ssx += s * x;
     }
     const double m = (n * ssx - ss * sx) / (n * sss - ss * ss), c = (sx - m * ss) / n;
-    for (std::size_t k = 0; k < n; ++k) out[k].x -= c + m * u.at(a, k).y / u.height()[a];
+    for (std::size_t k = 0; k < n; ++k) out[k].x -= c + m * u.at(a, k).y / u.box(a).height();
   }
   Vec2 mean{0, 0};
   for (const Vec2& v : out) mean += v;
@@ -132,21 +141,13 @@ void displacements(const UnwrappedFrames& u, std::size_t a, std::size_t b, Affin
   for (Vec2& v : out) v -= mean;
 }
 
-/// The frame interval of the evenly spaced frames, and how many are (a trailing frame off
-/// the spacing, such as a run's last, is left out).
-std::size_t evenly_spaced(const std::vector<double>& strain, double& interval) {
-  interval = strain.size() > 1 ? strain[1] - strain[0] : NAN;
-  std::size_t n = std::min<std::size_t>(strain.size(), 2);
-  while (n < strain.size() && std::abs((strain[n] - strain[n - 1]) - interval) < 0.01 * interval) ++n;
-  return n;
-}
-
 }  // namespace
 
 void GrainMotion::compute(const UnwrappedFrames& frames) {
   if (frames.frames() < 3) throw InputError("motion needs at least 3 frames; got " + std::to_string(frames.frames()));
-  double interval = NAN;
-  const std::size_t used = evenly_spaced(frames.strain(), interval);
+  // Evenly spaced in strain, to 1 % (a run's last frame off the spacing is left out).
+  const std::size_t used = evenly_spaced_prefix(frames.strain(), 0.01);
+  const double interval = frames.strain()[1] - frames.strain()[0];
   Summary& s = m_summary;
   s = Summary{};
   s.flow = affine_flow_name(m_o.flow);
@@ -269,12 +270,8 @@ std::vector<GrainMotion::Residual> GrainMotion::residuals(const UnwrappedFrames&
   // Separations at a through the minimum image, d0 = r_u,j − r_u,i + S with S a lattice
   // translation of a (s_x a + s_y b); at b the same image: S with its s_y rows moved as the
   // lattice moved, b_u(b) − b_u(a), plus the two grains' unwrapped displacements.
-  std::vector<Vec2> wrapped(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    wrapped[k] = frames.at(a, k);
-    box.wrap(wrapped[k]);
-  }
-  const Vec2 row_motion{frames.offset()[b] - frames.offset()[a], frames.height()[b] - frames.height()[a]};
+  const std::vector<Vec2> wrapped = frames.in_cell(a);
+  const Vec2 row_motion{frames.offset()[b] - frames.offset()[a], frames.box(b).height() - box.height()};
   // The pairs within the cutoff, then each grain's (d0, d1) in one array (counted first).
   struct Pair { std::uint32_t i, j; Vec2 d0, d1; };
   std::vector<Pair> pairs;
@@ -389,11 +386,9 @@ void GrainMotion::correlate(const UnwrappedFrames& frames) {
     for (const Residual& v : r)
       if (std::isfinite(v.d2min)) mean += v.d2min, n += 1;
     mean /= n;
-    std::vector<Vec2> wrapped(r.size());
+    const std::vector<Vec2> wrapped = frames.in_cell(a);
     std::vector<double> dev(r.size(), NAN);
     for (std::size_t k = 0; k < r.size(); ++k) {
-      wrapped[k] = frames.at(a, k);
-      box.wrap(wrapped[k]);
       if (std::isfinite(r[k].d2min)) {
         dev[k] = r[k].d2min - mean;
         variances[u] += dev[k] * dev[k];

@@ -37,10 +37,8 @@ class UnwrappedFrames {
   std::size_t frames() const { return m_strain.size(); }
   std::size_t grains() const { return m_grains; }
   const std::vector<double>& strain() const { return m_strain; }
-  const std::vector<double>& height() const { return m_height; }
   /// δ_u of each frame (δ of the first frame plus the offset's unwrapped changes).
   const std::vector<double>& offset() const { return m_offset; }
-  double length() const { return m_length; }
   /// Unwrapped centre of grain k in frame f.
   Vec2 at(std::size_t f, std::size_t k) const { return m_position[f * m_grains + k]; }
   const std::vector<std::int64_t>& ids() const { return m_ids; }
@@ -48,13 +46,14 @@ class UnwrappedFrames {
   /// displacement about the mean flow between two frames met while doing it (d).
   bool reconstructed() const { return m_reconstructed; }
   double largest_step() const { return m_largest_step; }
-  /// The frame's boxes and wrapped positions are not kept: what D²min needs of them is.
+  /// Frame f's cell.
   const Box& box(std::size_t f) const { return m_boxes[f]; }
+  /// Frame f's centres wrapped into its cell (the unwrapped ones brought back).
+  std::vector<Vec2> in_cell(std::size_t f) const;
 
  private:
   std::size_t m_grains = 0;
-  double m_length = NAN;
-  std::vector<double> m_strain, m_height, m_offset;
+  std::vector<double> m_strain, m_offset;
   std::vector<Box> m_boxes;
   std::vector<Vec2> m_position;
   std::vector<std::int64_t> m_ids;

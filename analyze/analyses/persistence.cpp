@@ -71,10 +71,7 @@ void ContactPersistence::compute() {
   const double time_step = m_frame_time[1] - m_frame_time[0];
   if (!(time_step > 0)) throw InputError("frames do not advance in time");
   if (!(m_frame_strain[1] > m_frame_strain[0])) throw InputError("frames do not advance in strain");
-  std::size_t frames = 2;
-  while (frames < m_frame_time.size() &&
-         std::abs(m_frame_time[frames] - m_frame_time[frames - 1] - time_step) <= 1e-3 * time_step)
-    ++frames;
+  const std::size_t frames = evenly_spaced_prefix(m_frame_time, 1e-3);
   m_dropped = m_frame_time.size() - frames;
   const double time_spacing = (m_frame_time[frames - 1] - m_frame_time[0]) / double(frames - 1);
   const double spacing = (m_frame_strain[frames - 1] - m_frame_strain[0]) / double(frames - 1);

@@ -29,6 +29,14 @@ Estimate block_average(const std::vector<double>& series) {
   return e;
 }
 
+std::size_t evenly_spaced_prefix(const std::vector<double>& x, double tolerance) {
+  std::size_t n = std::min<std::size_t>(x.size(), 2);
+  if (n < 2) return n;
+  const double step = x[1] - x[0];
+  while (n < x.size() && std::abs(x[n] - x[n - 1] - step) <= tolerance * step) ++n;
+  return n;
+}
+
 std::size_t steady_state_start(const std::vector<double>& series) {
   const std::size_t n = series.size();
   if (n < 4) return 0;

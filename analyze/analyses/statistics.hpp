@@ -16,6 +16,11 @@ struct Estimate {
 };
 Estimate block_average(const std::vector<double>& series);
 
+/// How many leading samples of `x` are evenly spaced: each step within `tolerance` (relative)
+/// of the first; 2 at least when x has 2 (a run's last frame, written at its final step, often
+/// falls off the grid).
+std::size_t evenly_spaced_prefix(const std::vector<double>& x, double tolerance);
+
 /// First index of the steady state by the marginal standard error rule (MSER, White 1997):
 /// the truncation that minimises the standard error of the remaining mean, searched over the
 /// first half of the series.

@@ -30,9 +30,9 @@ std::string grain_values(const UnwrappedFrames& frames, const GrainMotion& motio
   for (std::size_t w = 0; w < starts.size(); ++w) {
     const std::size_t a = starts[w];
     const auto& residuals = motion.window_residuals()[w];
+    const std::vector<Vec2> centres = frames.in_cell(a);
     for (std::size_t k = 0; k < residuals.size(); ++k) {
-      Vec2 r = frames.at(a, k);
-      frames.box(a).wrap(r);
+      const Vec2 r = centres[k];
       out << frames.strain()[a] << " " << frames.ids()[k] << " " << r.x << " " << r.y << " " << residuals[k].d2min
           << " " << residuals[k].neighbours << "\n";
     }

@@ -270,8 +270,8 @@ class Importer {
     if (m_snapshots > 0) {
       const double raw = s.xy - m_tilt, mean_height = 0.5 * (height + m_height);
       const double expected = reduced_shear_rate() * (f.time - m_time) * mean_height;
-      const double change = raw - m_length * std::round((raw - expected) / m_length);
-      if (!(std::abs(change - expected) < 0.25 * m_length))
+      const double change = offset_change(raw, expected, m_length);
+      if (!std::isfinite(change))
         throw InputError(where + ": the tilt changed by " + show(raw) + " (modulo L = " + show(m_length) +
                          ") in a time " + show((f.time - m_time) * m_units.time) + " where the shear rate " +
                          show(m_o.shear_rate) + " moves it by " + show(expected) +
