@@ -162,6 +162,11 @@ if [ "$have_lammps" -eq 1 ] && command -v mpirun >/dev/null; then
       --pressure 1 --shear-rate 0.1 --diameter 1 --mass 1 -o "mpi$ranks.h5" 2>/dev/null
   done
   expect lammps-mpi-ranks grep -q '1 by 2 by 1 MPI processor grid' mpi2/log.lammps
+  # The stress recomputed from the dump local is below LAMMPS's own virial because pair/local
+  # evaluates the dashpot at the end-of-step velocities, the integration at the half step's:
+  # taking the dashpot at v(t + dt/2) from the dumped forces removes the gap (both ranks).
+  expect lammps-dump-stress-serial /usr/bin/python3 "$root/tests/lammps_dump_stress.py" mpi1 mpi1/log.lammps --check
+  expect lammps-dump-stress-mpi /usr/bin/python3 "$root/tests/lammps_dump_stress.py" mpi2 mpi2/log.lammps --check
   expect lammps-mpi-import /usr/bin/python3 -c "
 import h5py, numpy as np, sys
 a, b = h5py.File('mpi1.h5'), h5py.File('mpi2.h5')

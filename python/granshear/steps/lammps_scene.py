@@ -13,7 +13,8 @@ fix nve/sphere disc.
   in.flow      (--flow STEPS_PER_DUMP) pair granular at imposed pressure: fix nph/sphere disc
                on sigma_yy alone (a Nose-Hoover barostat of period 1000 steps: LAMMPS refuses
                its first-order press/berendsen in a triclinic box), fix deform on the tilt;
-               dumps of the grains (ITEM: TIME, sorted by id, 17 digits) and of the contacts
+               dumps of the grains (ITEM: TIME, sorted by id, 17 digits; with the step's
+               forces fx fy, which tests/lammps_dump_stress.py needs) and of the contacts
                (compute property/local patom1 patom2 and pair/local fx fy p1 p2: the normal
                and tangential force on patom1) for gs-analyze import, and the contact stress
                of LAMMPS's own virial at every dump in the log.
@@ -119,7 +120,7 @@ fix plane all enforce2d
 compute virial all pressure NULL virial
 compute pairs all property/local patom1 patom2
 compute forces all pair/local fx fy p1 p2
-dump grains all custom {every} {o.out}/grains.dump id type x y z vx vy vz radius mass omegaz
+dump grains all custom {every} {o.out}/grains.dump id type x y z vx vy vz radius mass omegaz fx fy
 dump_modify grains time yes sort id format float %.17g
 dump contacts all local {every} {o.out}/contacts.dump c_pairs[1] c_pairs[2] c_forces[1] c_forces[2] c_forces[3] c_forces[4]
 dump_modify contacts format float %.17g
