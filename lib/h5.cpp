@@ -1,5 +1,7 @@
 #include "h5.hpp"
 
+#include <cstring>
+
 #include "error.hpp"
 
 namespace gs::h5 {
@@ -171,15 +173,37 @@ void write_double_dataset(hid_t loc, const std::string& path, const std::vector<
 std::string read_string_attribute(hid_t loc, const std::string& name) {
   Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "missing attribute " + name);
   Handle type(H5Aget_type(attr.get()), H5Tclose, "cannot get type of attribute " + name);
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
-    throw InputError("attribute " + name + " is not a fixed-length string");
+  if (H5Tget_class(type.get()) != H5T_STRING)
+    throw InputError("attribute " + name + " is not a string (the parameters are text, as h5py writes a str)");
+  Handle space(H5Aget_space(attr.get()), H5Sclose, "cannot get space of attribute " + name);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1)
+    throw InputError("attribute " + name + " holds " + std::to_string(H5Sget_simple_extent_npoints(space.get())) +
+                     " strings, not one");
+  // Read in the file's own character set: HDF5 does not convert between ASCII and UTF-8.
+  const H5T_cset_t cset = H5Tget_cset(type.get());
+  if (H5Tis_variable_str(type.get()) > 0) {  // h5py's str, and other writers' variable length
+    Handle memtype(H5Tcopy(H5T_C_S1), H5Tclose, "cannot copy string type");
+    check(H5Tset_size(memtype.get(), H5T_VARIABLE), "cannot size string type");
+    check(H5Tset_cset(memtype.get(), cset), "cannot set string charset");
+    char* buffer = nullptr;
+    check(H5Aread(attr.get(), memtype.get(), &buffer), "cannot read attribute " + name);
+    std::string value = buffer ? std::string(buffer, std::strlen(buffer)) : std::string();
+    H5free_memory(buffer);
+    return value;
+  }
   const std::size_t size = H5Tget_size(type.get());
   if (size == 0 || size > (std::size_t(1) << 24))
     throw InputError("attribute " + name + " has a damaged size (" + std::to_string(size) + " bytes)");
+  const H5T_str_t pad = H5Tget_strpad(type.get());
   std::string value(size, '\0');
   Handle memtype = fixed_string_type(size);
+  check(H5Tset_cset(memtype.get(), cset), "cannot set string charset");
+  check(H5Tset_strpad(memtype.get(), pad), "cannot pad string type");
   check(H5Aread(attr.get(), memtype.get(), value.data()), "cannot read attribute " + name);
-  value.resize(value.find('\0') == std::string::npos ? size : value.find('\0'));
+  if (pad == H5T_STR_SPACEPAD)  // Fortran's padding
+    value.resize(value.find_last_not_of(' ') == std::string::npos ? 0 : value.find_last_not_of(' ') + 1);
+  else
+    value.resize(value.find('\0') == std::string::npos ? size : value.find('\0'));
   return value;
 }
 

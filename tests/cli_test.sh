@@ -94,6 +94,35 @@ with h5py.File('wrong-unit.h5', 'r+') as f:
 /usr/bin/python3 "$here/h5md_check.py" wrong-unit.h5 >wrong-unit.txt
 expect h5md-wrong-unit test $? -eq 1
 expect h5md-wrong-unit-named sh -c 'grep -q "velocity/value: unit .d., expected .d t-1." wrong-unit.txt && grep -q "breaks the unit grammar" wrong-unit.txt'
+# A parameter edited with h5py is read in every string form a writer gives it: a str (variable
+# length, UTF-8), numpy bytes (fixed, ASCII), variable ASCII, a one-string array, Fortran's
+# space padding, C's null termination; a number there is refused, naming the attribute.
+/usr/bin/python3 -c "
+import h5py, numpy as np, shutil
+forms = ['str', 'bytes', 'ascii', 'array', 'spacepad', 'nullterm', 'number']
+for form in forms:
+    shutil.copy('piped.h5', f'param-{form}.h5')
+    with h5py.File(f'param-{form}.h5', 'r+') as f:
+        g = f['parameters']
+        del g.attrs['friction']
+        if form == 'str': g.attrs['friction'] = '0.25'
+        elif form == 'bytes': g.attrs['friction'] = np.bytes_('0.25')
+        elif form == 'ascii': g.attrs.create('friction', b'0.25', dtype=h5py.string_dtype('ascii'))
+        elif form == 'array': g.attrs['friction'] = ['0.25']
+        elif form == 'number': g.attrs['friction'] = 0.25
+        else:
+            t = h5py.h5t.C_S1.copy()
+            t.set_size(8)
+            t.set_strpad(h5py.h5t.STR_SPACEPAD if form == 'spacepad' else h5py.h5t.STR_NULLTERM)
+            a = h5py.h5a.create(g.id, b'friction', t, h5py.h5s.create(h5py.h5s.SCALAR))
+            a.write(np.array(b'0.25' + (b'    ' if form == 'spacepad' else b'\0\0\0\0'), dtype='S8'))
+"
+for form in str bytes ascii array spacepad nullterm; do
+  check "parameter-$form" 0 "$analyze" info "param-$form.h5"
+  expect "parameter-$form-value" grep -Eq '^ +friction +0\.25$' out.txt
+done
+check parameter-number 1 "$analyze" info param-number.h5
+expect parameter-number-named grep -q 'param-number.h5: /parameters: attribute friction is not a string' err.txt
 # An archive is renamed over its name: what is not a regular file there is refused (a FIFO and a
 # directory made here, nothing written to them), a symlink is followed and stays a link; gs-sim
 # refuses before its run, not after it.
