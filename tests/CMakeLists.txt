@@ -44,18 +44,22 @@ gs_test(test_fields unit test_fields.cpp)
 
 # The fuzz targets (tests/fuzz/; tests/fuzz/run_fuzz.sh builds them with libFuzzer and fuzzes):
 # here each runs over its committed corpus, as a unit test, without a fuzzing compiler.
-foreach(target stream archive checkpoint dump)
+foreach(target stream archive checkpoint dump resume)
   set(library gs_engine)
   if(target STREQUAL dump)
     set(library gs_formats)  # the LAMMPS import
   endif()
   add_executable(fuzz_${target}_corpus fuzz/fuzz_${target}.cpp fuzz/corpus_main.cpp)
   target_link_libraries(fuzz_${target}_corpus PRIVATE ${library})
+  set(fixture GS_FUZZ_RESUME_CHECKPOINT="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/resume/run.gs.checkpoint"
+      GS_FUZZ_RESUME_JOURNAL="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/resume/killed.gs")
+  target_compile_definitions(fuzz_${target}_corpus PRIVATE ${fixture})
   add_test(NAME fuzz.${target}_corpus COMMAND fuzz_${target}_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
   set_tests_properties(fuzz.${target}_corpus PROPERTIES LABELS unit TIMEOUT 300)
   if(GS_FUZZ)
     add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE ${library})
+    target_compile_definitions(fuzz_${target} PRIVATE ${fixture})
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Fuzzes the stream reader, the archive reader, the checkpoint loader and the LAMMPS import with libFuzzer (clang,
-# with AddressSanitizer and UndefinedBehaviorSanitizer), each for SECONDS (default 1800), from
+# Fuzzes the stream reader, the archive reader, the checkpoint loader, the LAMMPS import and
+# gs-sim --resume with libFuzzer (clang, with AddressSanitizer and UndefinedBehaviorSanitizer),
+# each for SECONDS (default 1800), from
 # the committed corpus in tests/fuzz/corpus/. New inputs go to WORK/corpus-TARGET, crashes to
 # WORK/crashes-TARGET; the summary of each run (executions, coverage, crashes) is printed.
-# Usage: tests/fuzz/run_fuzz.sh [SECONDS] [WORK] [TARGET...]   (TARGET: stream archive checkpoint dump)
+# Usage: tests/fuzz/run_fuzz.sh [SECONDS] [WORK] [TARGET...]   (TARGET: stream archive checkpoint dump resume)
 # Needs Debian's clang and libclang-rt-14-dev (apt-get install clang libclang-rt-14-dev).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -11,7 +12,7 @@ seconds=${1:-1800}
 work=${2:-$root/build-fuzz/runs}
 shift $(( $# > 2 ? 2 : $# )) || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(stream archive checkpoint dump)
+[ ${#targets[@]} -gt 0 ] || targets=(stream archive checkpoint dump resume)
 build=$root/build-fuzz
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DGS_FUZZ=ON -DGS_NATIVE=OFF >/dev/null
