@@ -75,9 +75,10 @@ TEST(Fields, ALatticeGivesItsOwnDensityAndStress) {
   EXPECT_LT(spread(m.contact_stress[0], f / a), 0.01 * f / a);
   for (int q : {1, 2, 3}) EXPECT_LT(spread(m.contact_stress[q], 0.0), 1e-12);
   for (int q = 0; q < 4; ++q) EXPECT_LT(spread(m.kinetic_stress[q], 0.0), 1e-12);
-  for (std::size_t b = 0; b < m.ny; ++b) {  // the velocity map is the mean flow, up to the kernel's width
+  // The velocity map is the mean flow in every row, the rows within the kernel's reach of the
+  // sheared top and bottom too: an image across them moves with v ± (dδ/dt, 0).
+  for (std::size_t b = 0; b < m.ny; ++b) {
     const double y = (b + 0.5) * m.height / m.ny;
-    if (y < 3 || y > m.height - 3) continue;  // the Lees-Edwards jump of v_x lies within 3 w of the boundary
     EXPECT_NEAR(m.velocity_x[b * m.nx + 3], rate * (y - 0.5 * m.height), 0.02 * rate * m.height) << y;
   }
 }

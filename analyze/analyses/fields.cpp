@@ -53,6 +53,9 @@ namespace {
 struct Reach {
   std::vector<std::size_t> node;
   std::vector<double> weight;
+  /// The row of the image (−1, 0, +1) through which each node was reached: an image across the
+  /// sheared top or bottom moves with v ± (dδ/dt, 0), the Lees–Edwards velocity of its row.
+  std::vector<int> row;
 };
 
 class Grid {
@@ -68,6 +71,7 @@ class Grid {
   bool reach_from(Vec2 p, Reach& out) const {
     out.node.clear();
     out.weight.clear();
+    out.row.clear();
     double sum = 0;
     const double r2 = m_reach * m_reach;
     // Each node is reached through one image of p at most (the reach is below half a side).
@@ -98,6 +102,7 @@ class Grid {
           if (!(w > 0)) continue;
           out.node.push_back(static_cast<std::size_t>(b) * m_nx + static_cast<std::size_t>(a));
           out.weight.push_back(w);
+          out.row.push_back(t.row);
           sum += w;
         }
       }
@@ -203,6 +208,7 @@ void CoarseGrainedFields::add(const Frame& frame) {
     throw InputError(where + ": the kernel reaches " + show(grid.reach()) + " d, not below half the cell's smaller side (" +
                      show(0.5 * std::min(box.length(), box.height())) + " d); give a smaller --width");
   const std::size_t nodes = m.nx * m.ny, n = frame.size(), c = frame.contacts.size();
+  const double offset_rate = m_rate * box.height();  // dδ/dt = γ̇ H (docs/model.md)
   // Points along a branch: one every quarter of the kernel's width (w/4 of the Gaussian, a
   // quarter of Lucy's half cut-off), finer than the kernel varies.
   const double step = m_o.kernel == Kernel::gaussian ? 0.25 * m_o.width : 0.125 * m_o.width;
@@ -226,7 +232,7 @@ void CoarseGrainedFields::add(const Frame& frame) {
         const double w = r.weight[e];
         s.nu[at] += w * area;
         s.rho[at] += w * mass;
-        s.px[at] += w * mass * v.x;
+        s.px[at] += w * mass * (v.x + r.row[e] * offset_rate);
         s.py[at] += w * mass * v.y;
         for (int q = 0; q < 4; ++q) s.kinetic[q][at] += w * kinetic[q];
       }

@@ -353,8 +353,8 @@ NetworkAnalysis::Summary NetworkAnalysis::summary() const {
   };
   for (const auto& [name, part] : parts) {
     s.part_names.push_back(name);
-    s.share_p.push_back(estimate([part](const Totals& t) { return part(t)[3] / t.pressure(); }));
-    s.share_mu.push_back(estimate([part](const Totals& t) { return -part(t)[1] / t.pressure(); }));
+    s.share_p.push_back(estimate([part = part](const Totals& t) { return part(t)[3] / t.pressure(); }));
+    s.share_mu.push_back(estimate([part = part](const Totals& t) { return -part(t)[1] / t.pressure(); }));
   }
   s.a_c = estimate([](const Totals& t) { return t.anisotropies()[0].magnitude(); });
   s.a_n = estimate([](const Totals& t) { return t.anisotropies()[1].magnitude(); });

@@ -299,15 +299,22 @@ def figure_5(runs, inertials, out):
     axes[0].legend(fontsize=7)
     axes[0].set_ylabel("clusters of contacts lasting ≥ 1 strain")
     # (d) has a point only where some tracked cluster was born and died within the frames.
-    empty = sorted({e for i, e, g in runs if not np.isfinite(g["clusters/size"].attrs["lifetime_size_weighted_mean"])})
+    def lifetime(g):
+        return np.isfinite(g["clusters/size"].attrs["lifetime_size_weighted_mean"])
+    grid = sorted({e for _, e, _ in runs})
+    empty = sorted({e for _, e, g in runs if not lifetime(g)})
+    none = [e for e in empty if not any(lifetime(g) for _, e2, g in runs if e2 == e)]
     missing = ""
-    if empty:
-        below = [e for e in empty if e < min((e2 for e2 in {e for _, e, _ in runs} if e2 not in empty), default=np.inf)]
-        missing = (f" (d) has no point at η ≤ {max(below):g}: no lasting cluster of ≥ 10 grains formed and "
-                   "broke up within the frames" if below else
-                   f" (d) has no point at η = {', '.join(f'{e:g}' for e in empty)}: no completed lifetime")
-        missing += " at some I." if any(np.isfinite(g["clusters/size"].attrs["lifetime_size_weighted_mean"])
-                                        for i, e, g in runs if e in empty) else "."
+    if none:
+        where = (f"η ≤ {max(none):g}" if none == [e for e in grid if e <= max(none)]
+                 else "η = " + ", ".join(f"{e:g}" for e in none))
+        missing = f" (d) has no point at {where}: no lasting cluster of ≥ 10 grains formed and broke up within the frames"
+    for e in empty:
+        if e not in none:
+            have = sorted(i for i, e2, g in runs if e2 == e and lifetime(g))
+            missing += ((";" if missing else " (d):") + f" at η = {e:g} a completed lifetime only for I = "
+                        + ", ".join(f"{i:g}" for i in have))
+    missing += "." if missing else ""
     save(fig, out, "fig5", caption=ERROR_BAR_NOTE + "; (d) a mean over the clusters' lifetimes, without error bars."
          + missing)
 
