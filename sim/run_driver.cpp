@@ -271,12 +271,19 @@ struct Started {
 
 /// A journal that --resume may continue: the journal of the run in the checkpoint (the same
 /// physics and seed) whose complete records, each under its checksum, reach exactly the size
-/// the checkpoint recorded and end at or before its step. Anything else (another run's stream,
-/// a journal cut short or damaged before that point) is refused, and both files are kept.
+/// the checkpoint recorded and end at or before its step, in a stream of this build's minor
+/// version (the one it can append to). Anything else (another run's stream, a journal cut short
+/// or damaged before that point) is refused, and both files are kept.
 /// Returns the journal's run parameters (the schedule the run began with).
 RunParameters check_journal(const std::string& journal, const std::string& checkpoint, const Simulation& sim,
                             std::uint64_t size) {
   StreamReader reader(journal);
+  // Checked before anything is cut: the journal is continued by appending, which only a
+  // stream of this build's minor version takes.
+  if (reader.minor_version() != stream_minor_version)
+    throw InputError(journal + ": a stream of minor version " + std::to_string(reader.minor_version()) +
+                     ", which this build (version " + std::to_string(stream_minor_version) +
+                     ") cannot continue; both are kept");
   const Parameters here = sim.parameters().to_parameters();
   RunParameters run;
   Parameters there;

@@ -345,3 +345,31 @@ TEST(Statistics, BlockAverageCoversSeriesOfTwentyIndependentSamples) {
   EXPECT_GT(rate, 0.85) << rate;
   EXPECT_LT(rate, 0.97) << rate;
 }
+
+// The plateau flag (Lee, Drummond & Needs): an AR(1) series with a correlation time of 2 samples
+// over 4000 reaches it every time; one correlated over a sixth of its 600 samples (τ = 100) does
+// not, and there the error bars are too small: fewer than 85 % of the means lie within two of
+// them (about 65 % in a longer trial), where the nominal is 95 %.
+TEST(Statistics, BlockingSaysWhenItsErrorHasNoPlateau) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  auto ar1 = [&](double tau, std::size_t n) {
+    const double phi = std::exp(-1.0 / tau);
+    std::vector<double> x(n);
+    double v = noise(rng) / std::sqrt(1 - phi * phi);
+    for (double& e : x) e = v = phi * v + noise(rng);
+    return x;
+  };
+  int short_plateaus = 0, long_plateaus = 0, long_covered = 0;
+  const int series = 60;
+  for (int s = 0; s < series; ++s) {
+    short_plateaus += gs::analyze::block_average(ar1(2.0, 4000)).plateau;
+    const Estimate b = gs::analyze::block_average(ar1(100.0, 600));
+    long_plateaus += b.plateau;
+    long_covered += std::abs(b.mean) < 2 * b.error;
+  }
+  EXPECT_EQ(short_plateaus, series);
+  EXPECT_LE(long_plateaus, series / 20);
+  EXPECT_LT(double(long_covered) / series, 0.85);
+  EXPECT_TRUE(gs::analyze::block_average(std::vector<double>(100, 3.0)).plateau);  // a constant needs none
+}

@@ -299,6 +299,17 @@ void log_histogram(const std::vector<double>& values, double first, double per,
 
 }  // namespace
 
+std::vector<std::string> ClusterSummary::without_plateau() const {
+  std::vector<std::string> names;
+  const std::pair<const char*, const Estimate*> measures[] = {{"mass-weighted size", &mass_weighted_size},
+                                                              {"largest fraction", &largest_fraction},
+                                                              {"clusters per frame", &clusters_per_frame},
+                                                              {"spanning mass fraction", &percolating_mass_fraction}};
+  for (const auto& [name, e] : measures)
+    if (!e->plateau) names.emplace_back(name);
+  return names;
+}
+
 ClusterSummary ContactClusters::summary() const {
   if (m_frames.empty()) throw InputError("no frame of clusters counted");
   ClusterSummary s;

@@ -70,6 +70,9 @@ struct ClusterSummary {
   std::vector<double> sizes, clusters_per_frame_of_size;
   ClusterLifetimes lifetime;
   std::vector<double> strain, largest_fraction_per_frame, mass_weighted_size_per_frame;
+  /// The measures whose blocking error reached no plateau (Estimate::plateau): read their
+  /// errors as lower bounds.
+  std::vector<std::string> without_plateau() const;
 };
 
 /// Clusters of the contact network of a run, frame by frame (freud-like: configure in the

@@ -15,17 +15,26 @@ Estimate block_average(const std::vector<double>& series) {
   for (double v : series) sum += v;
   e.mean = sum / double(series.size());
   std::vector<double> level = series;
-  double best = 0.0;
+  double best = 0.0, naive = 0.0, block = 1.0;
+  bool plateau = false;
+  const double n = double(series.size());
   while (level.size() >= 8) {
     double var = 0.0;
     for (double v : level) var += (v - e.mean) * (v - e.mean);
     var /= double(level.size() - 1);
-    best = std::max(best, std::sqrt(var / double(level.size())));
+    const double error = std::sqrt(var / double(level.size()));
+    if (block == 1.0) naive = error;
+    best = std::max(best, error);
+    // Lee, Drummond & Needs: blocks of B samples are long enough when B³ > 2 N (σ_B/σ_1)⁴.
+    const double ratio = naive > 0 ? error / naive : 0.0;
+    if (block * block * block > 2.0 * n * ratio * ratio * ratio * ratio) plateau = true;
     std::vector<double> next(level.size() / 2);
     for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (level[2 * k] + level[2 * k + 1]);
     level = std::move(next);
+    block *= 2.0;
   }
   e.error = best;
+  e.plateau = plateau || naive == 0.0;
   return e;
 }
 

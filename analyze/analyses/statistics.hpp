@@ -9,10 +9,17 @@ namespace gs::analyze {
 /// Mean and its standard error from blocking (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461,
 /// 1989): the series is halved repeatedly and the largest error estimate over the levels with
 /// at least 8 blocks is kept, which bounds the effect of correlations between samples.
+///
+/// `plateau` says whether the blocking reached its plateau, by Lee, Drummond & Needs's criterion
+/// (Phys. Rev. B 83, 245113, 2011): some level of blocks of B samples, at least 8 of them, has
+/// B³ > 2 N (σ_B/σ_1)⁴, σ_B the error estimate at that level and σ_1 the naive one. Without it
+/// the series is correlated over a good part of its length: the error is a lower bound, and two
+/// runs (seeds) can differ by several of them; a longer run or more runs give the error.
 struct Estimate {
   double mean = 0.0;
   double error = 0.0;
   std::size_t samples = 0;
+  bool plateau = true;
 };
 Estimate block_average(const std::vector<double>& series);
 

@@ -205,8 +205,11 @@ std::vector<std::pair<std::string, std::string>> RunAnalyses::reports() {
   persistence.objects("runs", {persistence_json(source, m_persistence.summary(0.05), basis)});
   put("persistence", persistence);
   put("profile", profile_json(source, m_profile, m_start, m_run.shear_rate()));
-  put("clusters", clusters_json(source, m_lasting, m_lasting.summary(), &m_voids, true));
-  put("tensile", clusters_json(source, m_tensile, m_tensile.summary(), nullptr, false));
+  const ClusterSummary lasting = m_lasting.summary(), tensile = m_tensile.summary();
+  std::cerr << no_plateau_warning(source, "clusters", lasting.without_plateau())
+            << no_plateau_warning(source, "tensile clusters", tensile.without_plateau());
+  put("clusters", clusters_json(source, m_lasting, lasting, &m_voids, true));
+  put("tensile", clusters_json(source, m_tensile, tensile, nullptr, false));
   const NetworkRun network{source, basis, m_friction_law, m_without_contacts, false};
   put("network", network_json(network, m_network, m_network.summary(), false));
   return out;

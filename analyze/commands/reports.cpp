@@ -2,7 +2,9 @@
 
 namespace gs::analyze {
 
-Json estimate_json(const Estimate& e) { return Json().number("mean", e.mean).number("error", e.error); }
+Json estimate_json(const Estimate& e) {
+  return Json().number("mean", e.mean).number("error", e.error).boolean("plateau", e.plateau);
+}
 
 Json anisotropy_json(const Estimate& a, double direction) {
   return Json().number("mean", a.mean).number("error", a.error).number("direction_deg", direction);
@@ -124,6 +126,16 @@ Json profile_json(const std::string& source, const FlowProfile& flow, double sta
       .number("fractured_fraction", p.fractured_fraction)
       .text("state", p.state)
       .text("verdict", p.verdict);
+}
+
+std::string no_plateau_warning(const std::string& source, const std::string& what,
+                               const std::vector<std::string>& names) {
+  if (names.empty()) return {};
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return "gs-analyze: warning: " + source + ": " + what + ": the errors of " + list +
+         " reached no blocking plateau (the series is correlated over much of the run): read them as lower "
+         "bounds; a longer run or more seeds give them (docs/structure.md)\n";
 }
 
 Json clusters_json(const std::string& source, const ContactClusters& clusters, const ClusterSummary& s,

@@ -22,6 +22,11 @@ Json anisotropy_json(const Estimate& a, double direction);
 /// An exponential fit (L_c, D_p): scale and error null when it does not hold.
 Json fit_json(const ExponentialFit& f);
 
+/// The warning (one line, newline-ended) for the measures whose blocking error reached no
+/// plateau (Estimate::plateau); empty when every one did.
+std::string no_plateau_warning(const std::string& source, const std::string& what,
+                               const std::vector<std::string>& names);
+
 Json tessellate_json(const TessellationSummary& t);
 /// `frames_from`: where the frames start and why (AnalysisStart::basis); `method` as given.
 Json correlate_json(const LocalSolidFractionCorrelation::Summary& s, const std::string& frames_from,

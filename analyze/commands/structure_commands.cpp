@@ -125,6 +125,7 @@ int clusters(int argc, char** argv) {
                      (clusters.frames_without_history() ? " with a --duration of history before it" : ""));
   const ClusterSummary summary = clusters.summary();
   run.say_start();
+  std::cerr << no_plateau_warning(reader->source(), "clusters", summary.without_plateau());
   const VoidRegions* found_voids = voids ? &regions : nullptr;
   if (vm.count("json"))
     std::cout << clusters_json(reader->source(), clusters, summary, found_voids, vm.count("labels") > 0).str() << "\n";

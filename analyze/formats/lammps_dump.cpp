@@ -106,13 +106,20 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
   const std::int64_t previous_step = m_step;
   m_step = -1;
   out = DumpSnapshot{};
-  bool have_step = false, have_box = false;
+  bool have_step = false, have_box = false, have_time = false, have_units = false, have_count = false;
   long long count = -1;
   const std::string rows_item = "ITEM: " + m_rows;
   const std::string count_item = "ITEM: NUMBER OF " + m_rows;
+  // An item twice in one snapshot is a snapshot cut short before its rows (its values would
+  // otherwise be taken over by the next snapshot's).
+  auto once = [&](bool& seen, const std::string& item) {
+    if (seen) fail(item + " again before " + rows_item + ": the snapshot ends before its rows");
+    seen = true;
+  };
   for (;;) {
     if (!starts_with(text, "ITEM:")) fail("expected an ITEM: line; got '" + text.substr(0, 60) + "'");
     if (text == "ITEM: TIMESTEP") {
+      once(have_step, text);
       const auto v = value_line("TIMESTEP", text);
       if (v.size() != 1 || !number(v[0], out.step) || out.step < 0)
         fail("ITEM: TIMESTEP is not a non-negative integer: '" + text + "'");
@@ -120,20 +127,22 @@ bool LammpsDumpReader::next(DumpSnapshot& out) {
         fail("step " + std::to_string(out.step) + " follows step " + std::to_string(previous_step) +
              ": steps must increase");
       m_step = out.step;
-      have_step = true;
     } else if (text == "ITEM: TIME") {
+      once(have_time, text);
       const auto v = value_line("TIME", text);
       if (v.size() != 1 || !number(v[0], out.time) || !std::isfinite(out.time))
         fail("ITEM: TIME is not a finite number: '" + text + "'");
     } else if (text == "ITEM: UNITS") {
+      once(have_units, text);
       value_line("UNITS", text);
     } else if (text == count_item) {
+      once(have_count, text);
       const auto v = value_line(count_item.c_str() + 6, text);
       if (v.size() != 1 || !number(v[0], count) || count < 0)
         fail(count_item + " is not a non-negative integer: '" + text + "'");
     } else if (starts_with(text, "ITEM: BOX BOUNDS")) {
+      once(have_box, "ITEM: BOX BOUNDS");
       read_box(text, out);
-      have_box = true;
     } else if (starts_with(text, rows_item + " ") || text == rows_item) {
       if (!have_step) fail(rows_item + " before ITEM: TIMESTEP");
       if (count < 0) fail(rows_item + " before " + count_item);
