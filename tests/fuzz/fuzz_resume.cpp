@@ -40,14 +40,23 @@ void put(const fs::path& path, const std::string& bytes) {
   std::abort();
 }
 
-const fs::path& place() {
-  static const fs::path dir = [] {
+/// This process's directory on a memory file system, removed again at its end.
+struct Place {
+  fs::path dir;
+  Place() {
     const fs::path root = fs::is_directory("/dev/shm") ? "/dev/shm" : "/tmp";
-    fs::path d = root / ("gs-fuzz-resume-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+    dir = root / ("gs-fuzz-resume-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+  }
+  ~Place() {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+  }
+};
+
+const fs::path& place() {
+  static const Place p;
+  return p.dir;
 }
 
 const std::string& fixture_checkpoint() {
