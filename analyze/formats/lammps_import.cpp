@@ -197,8 +197,10 @@ class Importer {
                        std::to_string(f.step) + " (the two dumps must share their steps)");
     auto find = [&](std::size_t row, int column) {
       const double id = s.at(row, column);
-      const auto it = m_index.find(static_cast<std::int64_t>(id));
-      if (id != std::floor(id) || it == m_index.end())
+      // An id must be an integer an int64 holds before it is converted (1e44 is not).
+      const bool integral = id == std::floor(id) && std::abs(id) < 9.0e18;
+      const auto it = integral ? m_index.find(static_cast<std::int64_t>(id)) : m_index.end();
+      if (it == m_index.end())
         throw InputError(where + ": entry " + std::to_string(row) + ": atom id " + show(id) +
                          " is not in the atom dump");
       return it->second;
@@ -327,7 +329,10 @@ class Importer {
       v.x -= crossed.y * rate * f.box.height();  // a grain just past the top: Lees-Edwards jump
       if (images) {
         // LAMMPS counts in its lattice b = (xy, H); ours is b = (δ, H), δ = xy − n L.
-        const auto n = static_cast<std::int64_t>(std::nearbyint((s.xy - f.box.offset() * l) / (s.xhi - s.xlo)));
+        const double lattice = std::nearbyint((s.xy - f.box.offset() * l) / (s.xhi - s.xlo));
+        if (!(std::abs(lattice) < 1e12))
+          throw InputError(where + ": tilt xy = " + show(s.xy) + " is " + show(lattice) + " cell lengths from the cell");
+        const auto n = static_cast<std::int64_t>(lattice);
         f.image[k] = {image.x + n * image.y + crossed.x, image.y + crossed.y};
       }
       f.position[k] = p;
