@@ -60,6 +60,7 @@ inline py::dict estimate(const analyze::Estimate& e) {
   py::dict d;
   d["mean"] = e.mean;
   d["error"] = e.error;
+  d["plateau"] = e.plateau;  // the blocking reached its plateau (docs/structure.md, "Error bars")
   return d;
 }
 

@@ -45,6 +45,7 @@ def same(python, report):
 
 def same_estimate(python, report):
     assert same(python["mean"], report["mean"]) and same(python["error"], report["error"])
+    assert python["plateau"] == report.get("plateau", python["plateau"])  # reports that carry it agree
 
 
 def test_run_reads_what_info_reports(run_path):
