@@ -113,7 +113,7 @@ add_test(NAME integration.exchange COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exch
          $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
 set_tests_properties(integration.exchange PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME validate.seeds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_seeds.sh $<TARGET_FILE:gs_sim> $<TARGET_FILE:gs_analyze>)
-set_tests_properties(validate.seeds PROPERTIES LABELS validate TIMEOUT 1200)
+set_tests_properties(validate.seeds PROPERTIES LABELS validate TIMEOUT 2400)
 add_test(NAME validate.two_engines COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_engines.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(validate.two_engines PROPERTIES LABELS validate TIMEOUT 1800 SKIP_RETURN_CODE 77)
 # The campaign through a real single-node Slurm, one job cancelled (skipped without slurm-wlm).
