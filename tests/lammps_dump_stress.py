@@ -27,6 +27,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from granshear.steps.engines import lammps_virial  # noqa: E402
 from granshear.steps.lammps_scene import tsuji_alpha  # noqa: E402
 
 
@@ -46,20 +47,6 @@ def snapshots(path):
         values = np.array([list(map(float, line.split())) for line in rows]).reshape(n, len(names))
         out.append((step, box, names, values))
         k += 9 + n
-    return out
-
-
-def virials(log):
-    """LAMMPS's contact stress (c_virial[2], c_virial[4]) by step, from in.flow's thermo rows."""
-    out, on = {}, False
-    for line in open(log):
-        words = line.split()
-        if words[:2] == ["Step", "Time"]:
-            on = True
-        elif on and len(words) == 8 and words[0].isdigit():
-            out[int(words[0])] = (float(words[6]), float(words[7]))
-        else:
-            on = False
     return out
 
 
@@ -116,7 +103,7 @@ def main(argv):
     kn, alpha, dt = scene(os.path.join(args[0], "in.flow"))
     grains = snapshots(os.path.join(args[0], "grains.dump"))
     contacts = snapshots(os.path.join(args[0], "contacts.dump"))
-    own = virials(args[1])
+    own = {int(row[0]): (row[6], row[7]) for row in lammps_virial(args[1], -np.inf)}  # step: σ_yy, σ_xy
     ok, gaps, left = True, [], []
     print("step  virial_yy  dump_yy  corrected_yy  virial_xy  dump_xy  corrected_xy")
     for g, c in zip(grains, contacts):

@@ -299,4 +299,33 @@ void CoarseGrainedFields::finish() {
   }
 }
 
+CoarseGrainedFields::Maps::Across CoarseGrainedFields::Maps::across() const {
+  std::vector<double> sigma_xy(nx * ny), sigma_yy(nx * ny);
+  for (std::size_t k = 0; k < sigma_xy.size(); ++k) {
+    sigma_xy[k] = kinetic_stress[1][k] + contact_stress[1][k];
+    sigma_yy[k] = kinetic_stress[3][k] + contact_stress[3][k];
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  const auto rows = [&](const std::vector<double>& v) {
+    std::vector<double> row(ny, 0.0);
+    for (std::size_t b = 0; b < ny; ++b)
+      for (std::size_t a = 0; a < nx; ++a) row[b] += v[b * nx + a] / static_cast<double>(nx);
+    return row;
+  };
+  Across out;
+  out.s.resize(ny);
+  for (std::size_t b = 0; b < ny; ++b) out.s[b] = (b + 0.5) / static_cast<double>(ny);
+  out.solid_fraction = rows(solid_fraction);
+  out.sigma_xy = rows(sigma_xy);
+  out.sigma_yy = rows(sigma_yy);
+  out.mean_solid_fraction = mean(solid_fraction);
+  out.mean_sigma_xy = mean(sigma_xy);
+  out.mean_sigma_yy = mean(sigma_yy);
+  return out;
+}
+
 }  // namespace gs::analyze

@@ -58,6 +58,14 @@ class CoarseGrainedFields {
     std::string kernel;
     double width = NAN, spacing = NAN;
     std::size_t branch_points = 0;  ///< points of the longest branch
+    /// The maps averaged along x, row by row at s = y/H = (b + ½)/ny (the 1D profiles of
+    /// `profile` from the same fields; σ the whole stress, kinetic + contact), and their means
+    /// over every node.
+    struct Across {
+      std::vector<double> s, solid_fraction, sigma_xy, sigma_yy;
+      double mean_solid_fraction = NAN, mean_sigma_xy = NAN, mean_sigma_yy = NAN;
+    };
+    Across across() const;
   };
   const Maps& maps() const { return m_maps; }
   /// Whether the grid is coarser than the kernel (spacing > w/2: the maps alias).

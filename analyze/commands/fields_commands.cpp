@@ -11,8 +11,8 @@
 #include "fields.hpp"
 #include "frame_pipeline.hpp"
 #include "h5.hpp"
-#include "json.hpp"
 #include "options.hpp"
+#include "reports.hpp"
 #include "run_input.hpp"
 #include "trajectory.hpp"
 #include "whole_output.hpp"
@@ -55,47 +55,6 @@ void write_fields(const std::string& path, const CoarseGrainedFields::Maps& m, c
     h5::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "cannot write " + path);
   }
   output.commit();
-}
-
-/// Means over the nodes, and the maps averaged along x: the 1D profiles across the cell.
-Json fields_json(const std::string& source, const CoarseGrainedFields::Maps& m, const std::string& basis,
-                 const std::string& output) {
-  const auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return s / static_cast<double>(v.size());
-  };
-  const auto across = [&](const std::vector<double>& v) {
-    std::vector<double> row(m.ny, 0.0);
-    for (std::size_t b = 0; b < m.ny; ++b)
-      for (std::size_t a = 0; a < m.nx; ++a) row[b] += v[b * m.nx + a] / static_cast<double>(m.nx);
-    return row;
-  };
-  std::vector<double> sigma_xy(m.nx * m.ny), sigma_yy(m.nx * m.ny), s(m.ny);
-  for (std::size_t k = 0; k < sigma_xy.size(); ++k) {
-    sigma_xy[k] = m.kinetic_stress[1][k] + m.contact_stress[1][k];
-    sigma_yy[k] = m.kinetic_stress[3][k] + m.contact_stress[3][k];
-  }
-  for (std::size_t b = 0; b < m.ny; ++b) s[b] = (b + 0.5) / static_cast<double>(m.ny);
-  return Json()
-      .text("source", source)
-      .text("frames_from", basis)
-      .integer("frames", static_cast<long long>(m.frames))
-      .text("kernel", m.kernel)
-      .number("width", m.width)
-      .number("spacing", m.spacing)
-      .integer("nx", static_cast<long long>(m.nx))
-      .integer("ny", static_cast<long long>(m.ny))
-      .number("integral_error", m.integral_error)
-      .number("mean_solid_fraction", mean(m.solid_fraction))
-      .number("mean_sigma_xy", mean(sigma_xy))
-      .number("mean_sigma_yy", mean(sigma_yy))
-      .text("output", output)
-      .object("across", Json()
-                            .array("s", s)
-                            .array("solid_fraction", across(m.solid_fraction))
-                            .array("sigma_xy", across(sigma_xy))
-                            .array("sigma_yy", across(sigma_yy)));
 }
 
 }  // namespace

@@ -61,6 +61,30 @@ Json persistence_json(const std::string& source, const ContactPersistence::Summa
       .object("persistence_strain", fit_json(s.fit));
 }
 
+Json fields_json(const std::string& source, const CoarseGrainedFields::Maps& m, const std::string& basis,
+                 const std::string& output) {
+  const CoarseGrainedFields::Maps::Across a = m.across();
+  return Json()
+      .text("source", source)
+      .text("frames_from", basis)
+      .integer("frames", static_cast<long long>(m.frames))
+      .text("kernel", m.kernel)
+      .number("width", m.width)
+      .number("spacing", m.spacing)
+      .integer("nx", static_cast<long long>(m.nx))
+      .integer("ny", static_cast<long long>(m.ny))
+      .number("integral_error", m.integral_error)
+      .number("mean_solid_fraction", a.mean_solid_fraction)
+      .number("mean_sigma_xy", a.mean_sigma_xy)
+      .number("mean_sigma_yy", a.mean_sigma_yy)
+      .text("output", output)
+      .object("across", Json()
+                            .array("s", a.s)
+                            .array("solid_fraction", a.solid_fraction)
+                            .array("sigma_xy", a.sigma_xy)
+                            .array("sigma_yy", a.sigma_yy));
+}
+
 Json motion_json(const std::string& source, const GrainMotion::Summary& s, const std::string& frames_from) {
   const auto count = [](std::size_t v) { return static_cast<long long>(v); };
   return Json()

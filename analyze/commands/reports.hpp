@@ -6,6 +6,7 @@
 
 #include "clusters.hpp"
 #include "correlation.hpp"
+#include "fields.hpp"
 #include "json.hpp"
 #include "motion.hpp"
 #include "network.hpp"
@@ -33,6 +34,10 @@ Json correlate_json(const LocalSolidFractionCorrelation::Summary& s, const std::
                     const std::string& method);
 /// One run of `persistence --json` (its "runs" array).
 Json persistence_json(const std::string& source, const ContactPersistence::Summary& s, const std::string& frames_from);
+/// gs-analyze fields --json: the grid, the integral check, the maps' means and their profiles
+/// across the cell (CoarseGrainedFields::Maps::across); `output` the HDF5 file of the maps.
+Json fields_json(const std::string& source, const CoarseGrainedFields::Maps& m, const std::string& basis,
+                 const std::string& output);
 Json motion_json(const std::string& source, const GrainMotion::Summary& s, const std::string& frames_from);
 Json profile_json(const std::string& source, const FlowProfile& flow, double start, double rate);
 /// With `labels`, the last frame's cluster (and void) of each grain; regions null without voids.
